@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# `ninja addon_zip` packs the add-on with the native module for Blender's
+# Install button (Edit > Preferences > Add-ons > Install).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(TARGET _pencilvox)
+  set(PENCILVOX_ADDON_ZIP ${PROJECT_BINARY_DIR}/pencilvox-addon.zip)
+  file(GLOB_RECURSE PENCILVOX_ADDON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pencilvox/*.py)
+  add_custom_command(
+    OUTPUT ${PENCILVOX_ADDON_ZIP}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/make_addon_zip.py
+            --addon ${CMAKE_CURRENT_SOURCE_DIR}/pencilvox --module $<TARGET_FILE:_pencilvox> -o ${PENCILVOX_ADDON_ZIP}
+    DEPENDS _pencilvox ${PENCILVOX_ADDON_SOURCES} ${PROJECT_SOURCE_DIR}/scripts/make_addon_zip.py
+    COMMENT "Packing the Blender add-on")
+  add_custom_target(addon_zip ALL DEPENDS ${PENCILVOX_ADDON_ZIP})
+endif()

@@ -1,0 +1,198 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Render a Pencilvox .vdb to an image in Blender's background mode (DESIGN 7).
+
+    blender -b --factory-startup --python addon/pencilvox/batch_render.py -- \\
+        --vdb paper.vdb -o paper.png [--samples N] [--resolution WxH] [--preset scan|raking]
+
+Works from the source tree and from an installed add-on (the package is found
+next to this file).  Prints progress lines and the render time; on failure
+prints one line "pencilvox-render: error: ..." on stderr and exits with 2 (bad
+arguments or input file) or 1 (failure inside Blender).  The image is written
+to a temporary name and renamed, so a failed run leaves no partial file.
+"""
+import argparse
+import os
+import sys
+import time
+
+PROG = "pencilvox-render"
+EXIT_BAD_INPUT = 2
+EXIT_FAILURE = 1
+FORMATS = {".png": "PNG", ".exr": "OPEN_EXR", ".jpg": "JPEG", ".jpeg": "JPEG",
+           ".tif": "TIFF", ".tiff": "TIFF"}
+
+
+class UsageError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, not usage + error
+        raise UsageError("%s (see --help)" % message)
+
+
+def make_parser():
+    p = _Parser(prog=PROG, description="Render a Pencilvox canvas (.vdb) with Cycles.",
+                epilog="Run as: blender -b --factory-startup --python batch_render.py -- ARGS")
+    p.add_argument("--vdb", required=True, help="canvas file written by the solver")
+    p.add_argument("-o", "--output", required=True,
+                   help="image to write (.png, .exr, .jpg, .tif)")
+    p.add_argument("--samples", type=int, default=16, help="Cycles samples (default 16)")
+    p.add_argument("--resolution", default=None,
+                   help="WxH, or W (height from the sheet's aspect); default 800 wide")
+    p.add_argument("--preset", choices=("scan", "raking"), default="scan",
+                   help="scan: top-down, 45 deg sun; raking: top-down, 10 deg sun")
+    p.add_argument("--sun-azimuth", type=float, default=None,
+                   help="degrees counter-clockwise from +x (default 135: upper left)")
+    p.add_argument("--sun-elevation", type=float, default=None,
+                   help="degrees above the sheet (default from the preset)")
+    p.add_argument("--volume-bounces", type=int, default=None,
+                   help="Cycles volume bounces (default 16; more = whiter paper, slower)")
+    p.add_argument("--paper", default="white", help="paper color: white, brown, washi")
+    p.add_argument("--paper-density", type=float, default=None,
+                   help="optical depth of a fully occupied voxel (default 2)")
+    p.add_argument("--pigment-strength", type=float, default=1.0,
+                   help="multiplier on pigment K and S (default 1)")
+    p.add_argument("--save-blend", default=None, help="also save the set-up scene here")
+    return p
+
+
+def script_args(argv):
+    return argv[argv.index("--") + 1:] if "--" in argv else []
+
+
+def parse_args(args):
+    a = make_parser().parse_args(args)
+    if a.samples < 1:
+        raise UsageError("--samples must be >= 1, got %d" % a.samples)
+    ext = os.path.splitext(a.output)[1].lower()
+    if ext not in FORMATS:
+        raise UsageError("--output must end in one of %s, got %r"
+                         % (", ".join(sorted(FORMATS)), a.output))
+    if a.volume_bounces is not None and a.volume_bounces < 2:
+        raise UsageError("--volume-bounces must be >= 2 (paper turns grey below)")
+    if a.sun_elevation is not None and not (0.0 < a.sun_elevation <= 90.0):
+        raise UsageError("--sun-elevation must be in (0, 90] degrees")
+    if a.paper_density is not None and not (a.paper_density >= 0.0):
+        raise UsageError("--paper-density must be >= 0")
+    return a
+
+
+def _ensure_package_importable():
+    here = os.path.dirname(os.path.abspath(__file__))       # .../pencilvox
+    parent = os.path.dirname(here)                          # .../addon or .../addons
+    if parent not in sys.path:
+        sys.path.insert(0, parent)
+
+
+def log(msg):
+    print("%s: %s" % (PROG, msg), flush=True)
+
+
+def run(a):
+    import bpy
+    from pencilvox import scene_setup, volumes
+    from pencilvox.core import framing, optics
+    from pencilvox.core.canvas_info import CanvasFileError
+
+    vdb = os.path.abspath(a.vdb)
+    out = os.path.abspath(a.output)
+    if not os.path.isfile(vdb):
+        raise UsageError("no such file: %s" % vdb)
+    if not os.path.isdir(os.path.dirname(out)):
+        raise UsageError("output folder does not exist: %s" % os.path.dirname(out))
+    try:
+        optics.paper_preset(a.paper)
+        res_w, res_h = framing.parse_resolution(a.resolution) if a.resolution else (None, None)
+    except ValueError as exc:
+        raise UsageError(str(exc))
+
+    t0 = time.time()
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    log("loading %s" % vdb)
+    shading = {"paper": a.paper, "pigment_strength": a.pigment_strength}
+    if a.paper_density is not None:
+        shading["paper_density"] = a.paper_density
+    try:
+        ob, info = volumes.import_canvas(vdb, collection=scene.collection, **shading)
+    except CanvasFileError as exc:
+        raise UsageError(str(exc))
+    log("canvas: %s; grids: %s" % (info.describe(), ", ".join(g.name for g in ob.data.grids)))
+    resolution = framing.render_resolution(info.size_x, info.size_y, res_w, res_h)
+    err = framing.aspect_error(info.size_x, info.size_y, *resolution)
+    if err > 0.01:
+        log("warning: image aspect %dx%d differs from the sheet's %dx%d by %.1f%%"
+            % (resolution + (info.size_x, info.size_y, err * 100.0)))
+    kw = {}
+    if a.sun_azimuth is not None:
+        kw["sun_azimuth_deg"] = a.sun_azimuth
+    if a.volume_bounces is not None:
+        kw["volume_bounces"] = a.volume_bounces
+    scene_setup.apply_preset(scene, ob, preset=a.preset, samples=a.samples,
+                             resolution=resolution, sun_elevation_deg=a.sun_elevation, **kw)
+    ext = os.path.splitext(out)[1].lower()
+    r = scene.render
+    r.image_settings.file_format = FORMATS[ext]
+    if FORMATS[ext] == "OPEN_EXR":
+        r.image_settings.color_depth = "16"
+        r.image_settings.color_mode = "RGBA"
+    else:
+        r.image_settings.color_mode = "RGB"
+    r.use_file_extension = False
+    tmp = os.path.join(os.path.dirname(out), ".%s.tmp-%d%s" % (
+        os.path.splitext(os.path.basename(out))[0], os.getpid(), ext))
+    r.filepath = tmp
+    if a.save_blend:
+        bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(a.save_blend), check_existing=False)
+        log("saved scene %s" % os.path.abspath(a.save_blend))
+    log("rendering %dx%d, preset %s, %d samples, %d volume bounces (Cycles CPU, %d threads)"
+        % (resolution[0], resolution[1], a.preset, a.samples, scene.cycles.volume_bounces,
+           r.threads))
+    t1 = time.time()
+    try:
+        result = bpy.ops.render.render(write_still=True)
+    except RuntimeError as exc:
+        _remove(tmp)
+        raise RuntimeError("render failed: %s" % str(exc).strip())
+    dt = time.time() - t1
+    if "FINISHED" not in result or not os.path.isfile(tmp):
+        _remove(tmp)
+        raise RuntimeError("render failed: Blender wrote no image (%s)" % ", ".join(result))
+    os.replace(tmp, out)
+    log("render time %.2f s (total %.2f s)" % (dt, time.time() - t0))
+    log("wrote %s" % out)
+    return 0
+
+
+def _remove(path):
+    try:
+        os.remove(path)
+    except OSError:
+        pass
+
+
+def main(argv=None):
+    args = script_args(sys.argv if argv is None else argv)
+    try:
+        a = parse_args(args)
+    except SystemExit as exc:  # --help
+        return int(exc.code or 0)
+    except UsageError as exc:
+        print("%s: error: %s" % (PROG, exc), file=sys.stderr, flush=True)
+        return EXIT_BAD_INPUT
+    _ensure_package_importable()
+    try:
+        return run(a)
+    except UsageError as exc:
+        print("%s: error: %s" % (PROG, exc), file=sys.stderr, flush=True)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # anything inside Blender: one line, code 1
+        print("%s: error: %s: %s" % (PROG, type(exc).__name__, exc), file=sys.stderr, flush=True)
+        return EXIT_FAILURE
+
+
+if __name__ == "__main__":
+    code = main()
+    if code:
+        sys.exit(code)

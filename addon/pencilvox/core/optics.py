@@ -1,0 +1,84 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Density scales and colors for the Cycles volume material. No bpy.
+
+Units.  Cycles reads a volume density as an extinction coefficient per
+object-space unit; our grids' transform is in metres and the object has scale
+1, so a coefficient of ``c / voxel_size_m`` gives an optical depth of ``c``
+across one voxel (DESIGN 6, TOOLCHAIN "density per object-space unit").
+Every scale below is therefore "optical depth per voxel":
+
+* paper: sigma_s = PAPER_DENSITY_SCALE * (pulp + talc) / vs.  With the
+  default 2.0 a typical column (occupancy summing to ~3 over the 6 paper
+  layers) has optical depth ~6: nearly opaque, white, but thin spots between
+  fibers let the dark background through, which is the paper texture.
+  (Real 80 g/m^2 paper: Kubelka-Munk S*W ~ 3 - 5, i.e. sigma_s*d ~ 4 - 7.)
+  The paper's tint is a small absorption sigma_a = ratio_rgb * sigma_s with
+  ratio from the target reflectance R_inf of a thick stack (``paper_absorption_ratio``).
+* pigment: Kubelka-Munk K, S of DESIGN 5 are taken per voxel of thickness,
+  i.e. a voxel holding amount a of a pigment is a KM layer of thickness a
+  voxel units.  With the usual diffusion relations K = 2 sigma_a and
+  S = 3/4 sigma_s:  sigma_a = 0.5 * pigment_k / vs, sigma_s = (4/3) * pigment_s / vs
+  (PIGMENT_K_SCALE, PIGMENT_S_SCALE), times a user "pigment strength".
+
+Cycles' Volume Absorption gives sigma_a = Density * (1 - Color) and Volume
+Scatter gives sigma_s = sigma_t = Density * Color (albedo 1); an RGB
+coefficient vector v is fed as Density = max(v), Color = v / max(v) (scatter)
+or 1 - v / max(v) (absorption): ``split_coefficients`` does that for constants,
+the material does the same per voxel with math nodes.
+"""
+from typing import Dict, Sequence, Tuple
+
+PAPER_DENSITY_SCALE = 2.0
+PIGMENT_K_SCALE = 0.5        # sigma_a = K / 2
+PIGMENT_S_SCALE = 4.0 / 3.0  # sigma_s = 4 S / 3
+PAPER_ANISOTROPY = 0.0
+
+# Target reflectance (linear RGB) of an infinitely thick stack of the paper.
+PAPER_PRESETS: Dict[str, Tuple[float, float, float]] = {
+    "white": (0.92, 0.91, 0.87),   # white drawing paper, slightly warm
+    "brown": (0.50, 0.38, 0.26),   # kraft / brown paper
+    "washi": (0.88, 0.85, 0.76),   # unbleached Japanese paper
+}
+DEFAULT_PAPER = "white"
+
+
+def per_voxel_to_density(optical_depth_per_voxel: float, voxel_size_m: float) -> float:
+    """Cycles density (per metre) whose optical depth over one voxel is the given one."""
+    if not (voxel_size_m > 0.0):
+        raise ValueError("voxel size must be positive, got %r" % (voxel_size_m,))
+    return optical_depth_per_voxel / voxel_size_m
+
+
+def km_ratio(reflectance: float) -> float:
+    """Kubelka-Munk K/S of a layer whose R_inf is ``reflectance``: (1 - R)^2 / (2 R)."""
+    r = min(max(float(reflectance), 1e-4), 1.0)
+    return (1.0 - r) ** 2 / (2.0 * r)
+
+
+def paper_absorption_ratio(rgb: Sequence[float]) -> Tuple[float, float, float]:
+    """sigma_a / sigma_s per channel for a paper of R_inf ``rgb``.
+
+    K/S from Kubelka-Munk, then K = 2 sigma_a, S = 3/4 sigma_s:
+    sigma_a / sigma_s = (3/8) K/S.
+    """
+    return tuple(0.375 * km_ratio(c) for c in rgb)
+
+
+def split_coefficients(rgb: Sequence[float], absorption: bool) -> Tuple[float, Tuple[float, float, float]]:
+    """(Density, Color) for a Cycles volume node that yields the coefficient vector rgb."""
+    v = [max(float(c), 0.0) for c in rgb]
+    m = max(v)
+    if m <= 0.0:
+        return 0.0, ((1.0, 1.0, 1.0) if absorption else (0.0, 0.0, 0.0))
+    n = tuple(c / m for c in v)
+    if absorption:
+        return m, tuple(1.0 - c for c in n)
+    return m, n
+
+
+def paper_preset(name: str) -> Tuple[float, float, float]:
+    try:
+        return PAPER_PRESETS[name]
+    except KeyError:
+        raise ValueError("unknown paper color %r (one of: %s)"
+                         % (name, ", ".join(sorted(PAPER_PRESETS))))

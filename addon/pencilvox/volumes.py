@@ -1,0 +1,142 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Pencilvox .vdb files as Blender volume objects.
+
+The grids' transform is already in metres (voxel_size_mm / 1000), so the object
+keeps location 0 and scale 1 and the sheet has its real size.  The canvas
+facts (size in voxels, voxel size) are kept as ID properties ``pencilvox_*`` on
+the Volume datablock: grids are sparse, so their bounds do not tell the size.
+"""
+import os
+
+import bpy
+
+from .core import canvas_info as ci
+from .core import cycles_workaround
+from .core.canvas_info import CanvasFileError
+
+PROP_KEYS = ("size_x", "size_y", "size_z", "voxel_size_mm")
+
+
+class VolumeLoadError(CanvasFileError):
+    """Blender could not load the grids of a .vdb (message from grids.error_message)."""
+
+
+def _load_grids(vol, filepath):
+    if not vol.grids.load():
+        msg = vol.grids.error_message or "unknown error"
+        raise VolumeLoadError("Blender could not load the grids of %s: %s" % (filepath, msg))
+
+
+def store_info(vol, info):
+    vol["pencilvox_size_x"] = int(info.size_x)
+    vol["pencilvox_size_y"] = int(info.size_y)
+    vol["pencilvox_size_z"] = int(info.size_z)
+    vol["pencilvox_voxel_size_mm"] = float(info.voxel_size_mm)
+    if info.paper_depth is not None:
+        vol["pencilvox_paper_depth"] = int(info.paper_depth)
+    if info.format:
+        vol["pencilvox_format"] = info.format
+
+
+def is_canvas(ob):
+    return (ob is not None and ob.type == 'VOLUME'
+            and all(("pencilvox_" + k) in ob.data for k in PROP_KEYS))
+
+
+def canvas_info_of(ob):
+    """CanvasInfo of a canvas object (from its ID properties, no file access)."""
+    if not is_canvas(ob):
+        raise CanvasFileError("%s is not a Pencilvox canvas" % (ob.name if ob else "nothing"))
+    vol = ob.data
+    return ci.CanvasInfo(
+        path=bpy.path.abspath(vol.filepath),
+        size_x=int(vol["pencilvox_size_x"]), size_y=int(vol["pencilvox_size_y"]),
+        size_z=int(vol["pencilvox_size_z"]),
+        voxel_size_mm=float(vol["pencilvox_voxel_size_mm"]),
+        paper_depth=vol.get("pencilvox_paper_depth"),
+        grids=[g.name for g in vol.grids])
+
+
+def find_canvas(scene):
+    """The active object if it is a canvas, else the first canvas of the scene."""
+    ob = bpy.context.view_layer.objects.active if bpy.context.view_layer else None
+    if is_canvas(ob):
+        return ob
+    for ob in scene.objects:
+        if is_canvas(ob):
+            return ob
+    return None
+
+
+def volume_data_name(base, info, exclude=None):
+    """A Volume datablock name that keeps Cycles' bounding mesh on the voxels.
+
+    See core/cycles_workaround.py: Cycles shifts a volume's bounding mesh by a
+    name-dependent amount in object units, which at 0.02 mm voxels moves it off
+    the sheet and renders nothing.
+    """
+    taken = {v.name for v in bpy.data.volumes if v is not exclude}
+    return cycles_workaround.safe_volume_name(base, info.voxel_size_m, info.active_dims, taken)
+
+
+def import_canvas(filepath, collection=None, name=None, material=True, **shading_options):
+    """Import a Pencilvox .vdb as a volume object; returns (object, CanvasInfo).
+
+    Raises CanvasFileError (or its subclass VolumeLoadError) with a message
+    that names the file and the reason; nothing is left behind on failure.
+    """
+    filepath = os.path.abspath(bpy.path.abspath(filepath))
+    info = ci.read_canvas_info(filepath)      # format check, sizes (pyopenvdb)
+    missing = ci.missing_grids(info)
+    if missing:
+        raise CanvasFileError("%s has no %s grid: not a Pencilvox canvas"
+                              % (filepath, " / ".join(missing)))
+    name = name or os.path.splitext(os.path.basename(filepath))[0]
+    vol = bpy.data.volumes.new(volume_data_name(name, info))
+    try:
+        vol.filepath = filepath
+        _load_grids(vol, filepath)
+        loaded = {g.name for g in vol.grids}
+        missing = [g for g in ci.PAPER_GRIDS if g not in loaded]
+        if missing:
+            raise VolumeLoadError("Blender sees no %s grid in %s" % (" / ".join(missing), filepath))
+        store_info(vol, info)
+        vol.render.precision = 'FULL'
+        vol.render.space = 'OBJECT'
+        if material:
+            from . import shading
+            mat = shading.build_canvas_material(name, info.voxel_size_m,
+                                                has_pigment="pigment_k" in loaded,
+                                                **shading_options)
+            vol.materials.append(mat)
+    except Exception:
+        bpy.data.volumes.remove(vol)
+        raise
+    ob = bpy.data.objects.new(name, vol)
+    ob["pencilvox_canvas"] = True
+    (collection or bpy.context.scene.collection).objects.link(ob)
+    return ob, info
+
+
+def reload_canvas(ob, view_layer=None):
+    """Reload a rewritten .vdb (TOOLCHAIN): clear filepath, update, set back, load.
+
+    unload()/load() alone keeps the old voxels in Blender 3.4.
+    Updates the pencilvox_* properties from the file's metadata.
+    """
+    vol = ob.data
+    path = vol.filepath
+    abspath = os.path.abspath(bpy.path.abspath(path))
+    info = ci.read_canvas_info(abspath)
+    view_layer = view_layer or bpy.context.view_layer
+    vol.filepath = ""
+    view_layer.update()
+    vol.filepath = path
+    _load_grids(vol, abspath)
+    store_info(vol, info)
+    # The grids' extent may have changed (pigment grows): keep the name safe.
+    if cycles_workaround.max_offset_voxels(vol.name, info.voxel_size_m, info.active_dims) > \
+            cycles_workaround.DEFAULT_TOLERANCE_VOXELS:
+        vol.name = volume_data_name(vol.name, info, exclude=vol)
+    view_layer.update()
+    return info

@@ -1,0 +1,100 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Fixtures of the Blender tests (run through blender_tests/run.py)."""
+import os
+import subprocess
+import sys
+
+import bpy
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+ADDON_PARENT = os.path.join(REPO, "addon")
+for _p in (HERE, ADDON_PARENT):
+    if _p not in sys.path:
+        sys.path.insert(0, _p)
+
+import standin_canvas  # noqa: E402
+
+
+def pytest_addoption(parser):
+    parser.addoption("--pencilvox-cli", default=None, help="solver CLI making the test canvas")
+    parser.addoption("--pencilvox-module-dir", default=None, help="folder with _pencilvox*.so")
+
+
+def pytest_report_header(config):
+    cli = config.getoption("--pencilvox-cli")
+    mod = config.getoption("--pencilvox-module-dir")
+    return ["pencilvox canvas: %s" % ("solver CLI %s (paper --preset small --seed 3)" % cli
+                                       if cli else "pyopenvdb stand-in (no --cli given)"),
+            "pencilvox native module dir: %s" % (mod or "none"),
+            "blender %s, python %s" % (bpy.app.version_string, sys.version.split()[0])]
+
+
+class Canvas:
+    """A test .vdb and where it came from ("cli" or "stand-in")."""
+
+    def __init__(self, path, source, detail):
+        self.path = path
+        self.source = source
+        self.detail = detail
+
+    def __repr__(self):
+        return "Canvas(%s, %s: %s)" % (self.path, self.source, self.detail)
+
+
+@pytest.fixture(scope="session")
+def canvas(request, tmp_path_factory):
+    """The paper canvas: from the solver CLI when --cli is given, else the stand-in."""
+    cli = request.config.getoption("--pencilvox-cli")
+    out = str(tmp_path_factory.mktemp("canvas") / "paper.vdb")
+    if cli:
+        if not os.access(cli, os.X_OK):
+            pytest.fail("--cli %s is not an executable" % cli)
+        cmd = [cli, "paper", "--preset", "small", "--seed", "3", "-o", out]
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if proc.returncode != 0 or not os.path.isfile(out):
+            pytest.fail("%s failed (%d):\n%s" % (" ".join(cmd), proc.returncode, proc.stdout))
+        c = Canvas(out, "cli", " ".join(cmd))
+    else:
+        standin_canvas.write_canvas(out, seed=3)
+        c = Canvas(out, "stand-in", "blender_tests/standin_canvas.py seed 3")
+    print("\n[canvas] using %s canvas: %s" % (c.source, c.detail), file=sys.__stdout__, flush=True)
+    return c
+
+
+@pytest.fixture(scope="session")
+def standin(tmp_path_factory):
+    """The pyopenvdb stand-in, always (it has pigment on it; the CLI paper has none)."""
+    out = str(tmp_path_factory.mktemp("standin") / "standin.vdb")
+    standin_canvas.write_canvas(out, seed=3)
+    return Canvas(out, "stand-in", "blender_tests/standin_canvas.py seed 3")
+
+
+@pytest.fixture(autouse=True)
+def fresh_blender():
+    """Every test starts from an empty factory scene."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    yield
+
+
+@pytest.fixture
+def addon():
+    """The add-on from the source tree, registered for the test and unregistered after."""
+    import pencilvox
+    assert pencilvox.__file__.startswith(ADDON_PARENT), pencilvox.__file__
+    pencilvox.register()
+    try:
+        yield pencilvox
+    finally:
+        pencilvox.unregister()
+
+
+@pytest.fixture(scope="session")
+def blender_binary():
+    return bpy.app.binary_path
+
+
+@pytest.fixture(scope="session")
+def module_dir(request):
+    return request.config.getoption("--pencilvox-module-dir")

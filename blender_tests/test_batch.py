@@ -1,0 +1,51 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The batch entry point addon/pencilvox/batch_render.py, run in a child Blender."""
+import os
+import subprocess
+
+import pytest
+
+from conftest import ADDON_PARENT
+
+SCRIPT = os.path.join(ADDON_PARENT, "pencilvox", "batch_render.py")
+
+
+def _run(blender, *args, timeout=300):
+    proc = subprocess.run([blender, "-b", "--factory-startup", "--python", SCRIPT, "--", *args],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          timeout=timeout)
+    return proc
+
+
+def test_batch_render_from_source_tree(blender_binary, canvas, tmp_path):
+    out = str(tmp_path / "paper.png")
+    p = _run(blender_binary, "--vdb", canvas.path, "-o", out, "--samples", "4",
+             "--resolution", "64", "--preset", "raking", "--volume-bounces", "4")
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert os.path.isfile(out)
+    assert "pencilvox-render: render time" in p.stdout
+    assert "rendering 64x48" in p.stdout
+    assert not [f for f in os.listdir(tmp_path) if ".tmp-" in f]
+    import bpy
+    img = bpy.data.images.load(out)
+    assert tuple(img.size) == (64, 48)
+    bpy.data.images.remove(img)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--vdb", "/nonexistent/paper.vdb", "-o", "{tmp}/x.png"], "no such file"),
+    (["--vdb", "{vdb}"], "required: -o/--output"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--resolution", "wide"], "resolution"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--preset", "desk"], "invalid choice"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.bmp"], "--output must end"),
+    (["--vdb", "{junk}", "-o", "{tmp}/x.png"], "cannot read"),
+])
+def test_batch_render_errors(blender_binary, canvas, tmp_path, args, message):
+    junk = tmp_path / "junk.vdb"
+    junk.write_bytes(b"\0" * 100)
+    args = [a.format(tmp=tmp_path, vdb=canvas.path, junk=junk) for a in args]
+    p = _run(blender_binary, *args)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    errors = [line for line in p.stderr.splitlines() if line.startswith("pencilvox-render: error")]
+    assert len(errors) == 1 and message in errors[0], p.stderr
+    assert not os.path.exists(tmp_path / "x.png")

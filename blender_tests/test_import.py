@@ -1,0 +1,143 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""(c) Import a .vdb as a volume object at the sheet's real size."""
+import os
+
+import bpy
+import pytest
+
+import standin_canvas
+
+ALL_GRIDS = {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
+
+
+def _read_meta(path):
+    import pyopenvdb
+    return pyopenvdb.readMetadata(path)
+
+
+def _import(path):
+    result = bpy.ops.pencilvox.import_vdb(filepath=path, setup_render=False)
+    assert result == {'FINISHED'}, result
+    ob = bpy.context.view_layer.objects.active
+    assert ob is not None and ob.type == 'VOLUME'
+    return ob
+
+
+def test_import_operator_grids_and_real_size(addon, canvas):
+    print("canvas:", canvas)
+    meta = _read_meta(canvas.path)
+    nx, ny = meta["pencilvox_size_x"], meta["pencilvox_size_y"]
+    vs = meta["pencilvox_voxel_size_mm"] / 1000.0
+    ob = _import(canvas.path)
+    vol = ob.data
+    assert vol.grids.is_loaded
+    names = {g.name for g in vol.grids}
+    assert ALL_GRIDS <= names, names
+    assert vol.filepath == os.path.abspath(canvas.path)
+    assert tuple(ob.location) == (0.0, 0.0, 0.0) and tuple(ob.scale) == (1.0, 1.0, 1.0)
+
+    bpy.context.view_layer.update()
+    dx, dy, dz = ob.dimensions
+    # Blender's bounds run from the first to the last voxel *centre* (OpenVDB's
+    # convention), so they are one voxel short of the sheet, which Cycles
+    # renders over [0, N * vs) (voxel i spans [i, i + 1) * vs).  Hence the
+    # tolerance of one voxel; anything else (mm vs m, a factor 1000) fails.
+    assert dx == pytest.approx(nx * vs, abs=1.01 * vs), (dx, nx * vs)
+    assert dy == pytest.approx(ny * vs, abs=1.01 * vs), (dy, ny * vs)
+    assert 0 < dz <= meta["pencilvox_size_z"] * vs + 1e-9
+    bb = [tuple(v) for v in ob.bound_box]
+    assert min(v[0] for v in bb) == pytest.approx(0.0, abs=1e-9)
+    assert min(v[1] for v in bb) == pytest.approx(0.0, abs=1e-9)
+
+    assert vol["pencilvox_size_x"] == nx and vol["pencilvox_size_y"] == ny
+    assert vol["pencilvox_voxel_size_mm"] == pytest.approx(vs * 1000.0)
+
+
+def test_material_references_grids_and_scales_density(addon, canvas):
+    ob = _import(canvas.path)
+    mat = ob.data.materials[0]
+    nodes = mat.node_tree.nodes
+    attrs = {n.attribute_name for n in nodes if n.bl_idname == "ShaderNodeAttribute"}
+    assert {"pulp", "talc", "pigment_k", "pigment_s"} <= attrs
+    vs = ob.data["pencilvox_voxel_size_mm"] / 1000.0
+    assert nodes["pv_inv_voxel_size"].outputs[0].default_value == pytest.approx(1.0 / vs, rel=1e-6)
+    out = next(n for n in nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert out.inputs["Volume"].is_linked and not out.inputs["Surface"].is_linked
+
+
+def test_volume_name_avoids_cycles_mesh_offset(addon, canvas):
+    from pencilvox.core import cycles_workaround as cw
+    ob = _import(canvas.path)
+    vs = ob.data["pencilvox_voxel_size_mm"] / 1000.0
+    from pencilvox.volumes import canvas_info_of
+    dims = (ob.data["pencilvox_size_x"], ob.data["pencilvox_size_y"], ob.data["pencilvox_size_z"])
+    assert cw.max_offset_voxels(ob.data.name, vs, dims) <= cw.DEFAULT_TOLERANCE_VOXELS * 1.5
+    assert ob.name == os.path.splitext(os.path.basename(canvas.path))[0]
+    assert canvas_info_of(ob).size_x == dims[0]
+
+
+def test_reload_rewritten_file(addon, tmp_path):
+    path = str(tmp_path / "sheet.vdb")
+    standin_canvas.write_canvas(path, size=(64, 48), seed=1)
+    ob = _import(path)
+    bpy.context.view_layer.update()
+    assert ob.dimensions[0] == pytest.approx(63 * 2e-5, rel=1e-3)
+    standin_canvas.write_canvas(path, size=(96, 40), seed=2)     # the solver rewrote it
+    assert bpy.ops.pencilvox.reload_vdb() == {'FINISHED'}
+    assert ob.data.grids.is_loaded
+    assert ob.data["pencilvox_size_x"] == 96 and ob.data["pencilvox_size_y"] == 40
+    bpy.context.view_layer.update()
+    assert ob.dimensions[0] == pytest.approx(95 * 2e-5, rel=1e-3)
+
+
+def _no_volumes_left():
+    return len(bpy.data.volumes) == 0 and not any(o.type == 'VOLUME' for o in bpy.data.objects)
+
+
+def test_import_errors_are_reported(addon, tmp_path):
+    from pencilvox import volumes
+    from pencilvox.core.canvas_info import CanvasFileError
+
+    junk = tmp_path / "junk.vdb"
+    junk.write_bytes(b"definitely not openvdb" * 10)
+    with pytest.raises(RuntimeError, match="cannot read"):   # operator report -> RuntimeError in -b
+        bpy.ops.pencilvox.import_vdb(filepath=str(junk))
+    assert _no_volumes_left()
+
+    with pytest.raises(CanvasFileError, match="no such file"):
+        volumes.import_canvas(str(tmp_path / "missing.vdb"))
+
+    # A valid OpenVDB file that is not a canvas (no pulp / talc).
+    import pyopenvdb
+    g = pyopenvdb.FloatGrid()
+    g.name = "smoke"
+    g.fill((0, 0, 0), (3, 3, 3), 1.0)
+    foreign = str(tmp_path / "smoke.vdb")
+    pyopenvdb.write(foreign, grids=[g])
+    with pytest.raises(CanvasFileError, match="pulp"):
+        volumes.import_canvas(foreign)
+
+    # A newer format is refused, not misread.
+    path = str(tmp_path / "future.vdb")
+    arrays, meta = standin_canvas.make_canvas(size=(16, 16), depth=2, seed=1, pigment=False)
+    g = pyopenvdb.FloatGrid()
+    g.name = "pulp"
+    g.copyFromArray(arrays["pulp"])
+    t = pyopenvdb.FloatGrid()
+    t.name = "talc"
+    meta["pencilvox_format"] = "pencilvox.vdb/2"
+    pyopenvdb.write(path, grids=[g, t], metadata=meta)
+    with pytest.raises(CanvasFileError, match="pencilvox.vdb/2"):
+        volumes.import_canvas(path)
+    assert _no_volumes_left()
+
+
+def test_grids_load_failure_uses_error_message(addon, tmp_path):
+    from pencilvox import volumes
+    vol = bpy.data.volumes.new("broken")
+    vol.filepath = str(tmp_path / "gone.vdb")
+    with pytest.raises(volumes.VolumeLoadError) as exc:
+        volumes._load_grids(vol, vol.filepath)
+    msg = str(exc.value)
+    assert "gone.vdb" in msg
+    assert vol.grids.error_message and vol.grids.error_message in msg

@@ -1,0 +1,84 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""(a) The add-on registers and unregisters cleanly."""
+import bpy
+import pytest
+
+OPERATORS = ("import_vdb", "reload_vdb", "setup_render")
+TYPES = ("PENCILVOX_OT_import_vdb", "PENCILVOX_OT_reload_vdb", "PENCILVOX_OT_setup_render",
+         "PENCILVOX_PT_canvas")
+
+
+def _operator_exists(name):
+    try:
+        getattr(bpy.ops.pencilvox, name).get_rna_type()
+        return True
+    except (KeyError, AttributeError):
+        return False
+
+
+def _import_menu_funcs():
+    draw = bpy.types.TOPBAR_MT_file_import.draw
+    return list(getattr(draw, "_draw_funcs", []))
+
+
+def _handler_counts():
+    return {name: len(getattr(bpy.app.handlers, name)) for name in dir(bpy.app.handlers)
+            if not name.startswith("_") and isinstance(getattr(bpy.app.handlers, name), list)}
+
+
+def _state(pencilvox):
+    return {
+        "operators": [n for n in OPERATORS if _operator_exists(n)],
+        "types": [t for t in TYPES if hasattr(bpy.types, t)],
+        "menu": pencilvox.operators.menu_func_import in _import_menu_funcs(),
+        "scene_prop": "pencilvox" in bpy.types.Scene.bl_rna.properties.keys(),
+        "classes": [c.__name__ for c in pencilvox.classes if c.is_registered],
+    }
+
+
+def test_bl_info():
+    import pencilvox
+    info = pencilvox.bl_info
+    assert info["name"] == "Pencilvox"
+    assert tuple(info["blender"]) == (3, 4, 0)
+    assert info["category"] in ("Render", "Import-Export")
+    assert list(pencilvox.classes) == sorted(set(pencilvox.classes), key=pencilvox.classes.index)
+
+
+def test_register_unregister_register_again():
+    import pencilvox
+    handlers_before = _handler_counts()
+    menu_before = len(_import_menu_funcs())
+    nothing = {"operators": [], "types": [], "menu": False, "scene_prop": False, "classes": []}
+    assert _state(pencilvox) == nothing
+
+    for _round in range(2):  # registering again after unregister works
+        pencilvox.register()
+        try:
+            s = _state(pencilvox)
+            assert s["operators"] == list(OPERATORS)
+            assert s["types"] == list(TYPES)
+            assert s["menu"] and s["scene_prop"]
+            assert s["classes"] == [c.__name__ for c in pencilvox.classes]
+            assert bpy.context.scene.pencilvox.preset == "scan"
+            assert len(_import_menu_funcs()) == menu_before + 1
+        finally:
+            pencilvox.unregister()
+        assert _state(pencilvox) == nothing
+        assert len(_import_menu_funcs()) == menu_before
+        assert _handler_counts() == handlers_before
+
+
+def test_native_module_is_optional(addon):
+    # From the source tree there is no _pencilvox inside the package: None, no error.
+    import os
+    pkg = os.path.dirname(addon.__file__)
+    if not any(f.startswith("_pencilvox") for f in os.listdir(pkg)):
+        assert addon.native() is None
+
+
+def test_panel_draws_without_error(addon):
+    # The panel's draw() only touches registered properties; poll() of the
+    # operators must not raise on an empty scene.
+    assert not bpy.ops.pencilvox.reload_vdb.poll()
+    assert not bpy.ops.pencilvox.setup_render.poll()

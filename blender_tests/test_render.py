@@ -1,0 +1,163 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""(d) Render a small scan with Cycles: the pixels show paper texture.
+
+Renders are kept small (160 x 120, 8 samples): the machine has 2 cores.
+
+Why the thresholds hold:
+* Texture, not noise.  Monte Carlo noise at 8 samples is large per pixel
+  (~0.1 in sRGB on a uniform slab), so a plain standard deviation cannot tell
+  texture from noise.  We render the same scan twice with different seeds:
+  the noise of the two images is independent, the texture is common, so
+  cov(A, B) estimates the variance of the texture alone (the noise terms
+  average out) and corr(A, B) the share of texture in the pixel variance.
+  We require a texture std sqrt(cov) > 0.03 (about 8 of 255 grey levels, a
+  visible grain) and corr > 0.3.  A uniform slab gives texture std ~0 and
+  corr ~0 (checked in test_uniform_slab_has_no_texture); the stand-in paper
+  gives ~0.08 / ~0.6.
+* "Near white": the mean sRGB value of paper lies in 0.55-0.95 (measured
+  0.75-0.8 at 16 volume bounces; a black or culled volume gives the dim
+  world, ~0.15, a blown-out one 1.0).
+"""
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+import standin_canvas
+from helpers import load_image_rgb, luminance, render_to
+
+RES = (160, 120)
+SAMPLES = 8
+
+
+def texture_stats(a, b):
+    """(texture std, correlation) of two renders differing only in the seed."""
+    a = a.ravel().astype(np.float64)
+    b = b.ravel().astype(np.float64)
+    cov = float(np.mean((a - a.mean()) * (b - b.mean())))
+    corr = cov / float(a.std() * b.std() + 1e-12)
+    return float(np.sqrt(max(cov, 0.0))), corr
+
+
+def _render_pair(tmp_path, stem):
+    scene = bpy.context.scene
+    scene.cycles.seed = 0
+    a = luminance(load_image_rgb(render_to(str(tmp_path / (stem + "_a.png")))))
+    scene.cycles.seed = 1
+    b = luminance(load_image_rgb(render_to(str(tmp_path / (stem + "_b.png")))))
+    return a, b
+
+
+def _scan(path, vdb, preset="scan", res=RES, samples=SAMPLES, render=True):
+    from pencilvox import scene_setup, volumes
+    from pencilvox.core import framing
+    ob, info = volumes.import_canvas(vdb)
+    resolution = framing.render_resolution(info.size_x, info.size_y, res[0])
+    scene_setup.apply_preset(bpy.context.scene, ob, preset=preset, samples=samples,
+                             resolution=resolution)
+    if not render:
+        return ob, info, None
+    render_to(path)
+    return ob, info, load_image_rgb(path)
+
+
+def _uniform_slab(path, size, depth, occupancy=0.55):
+    """A slab of constant occupancy with the canvas's size (control for the noise)."""
+    import pyopenvdb
+    arrays, meta = standin_canvas.make_canvas(size=size, depth=depth, seed=1, pigment=False)
+    vs = meta["pencilvox_voxel_size_mm"] / 1000.0
+    xform = pyopenvdb.createLinearTransform(voxelSize=vs)
+    grids = []
+    for name in ("pulp", "talc", "pigment", "density"):
+        g = pyopenvdb.FloatGrid()
+        g.name = name
+        if name in ("pulp", "density"):
+            g.fill((0, 0, 0), (size[0] - 1, size[1] - 1, depth - 1), occupancy)
+        g.transform = xform
+        grids.append(g)
+    for name in ("pigment_k", "pigment_s"):
+        g = pyopenvdb.Vec3SGrid()
+        g.name = name
+        g.transform = xform
+        grids.append(g)
+    pyopenvdb.write(path, grids=grids, metadata=meta)
+    return path
+
+
+def test_scan_shows_paper_texture(canvas, tmp_path):
+    print("canvas:", canvas)
+    ob, info, _ = _scan(None, canvas.path, render=False)
+    a, b = _render_pair(tmp_path, "scan")
+    h, w = a.shape
+    # Aspect: the image has the sheet's aspect ratio (256 x 192 -> 160 x 120).
+    assert abs((w / h) / (info.size_x / info.size_y) - 1.0) < 0.01, (w, h, info.size_x, info.size_y)
+    cam = bpy.context.scene.camera
+    assert cam.data.type == 'ORTHO'
+    assert cam.data.ortho_scale == pytest.approx(info.size_x * info.voxel_size_m)
+    assert tuple(cam.location)[:2] == pytest.approx(
+        (info.size_x * info.voxel_size_m / 2, info.size_y * info.voxel_size_m / 2))
+    mean = float((a.mean() + b.mean()) / 2)
+    tex, corr = texture_stats(a, b)
+    print("scan of %s canvas: mean %.3f, pixel std %.4f, texture std %.4f, corr %.3f"
+          % (canvas.source, mean, a.std(), tex, corr))
+    assert 0.55 < mean < 0.95, mean
+    assert tex > 0.03, tex
+    assert corr > 0.3, corr
+
+
+def test_uniform_slab_has_no_texture(tmp_path):
+    """The control of the statistic above: constant occupancy, same settings."""
+    slab = _uniform_slab(str(tmp_path / "slab.vdb"), (128, 96), 6)
+    _scan(None, slab, res=(80, 60), render=False)
+    a, b = _render_pair(tmp_path, "slab")
+    # Skip a 4-pixel border: light leaks out of the sheet's sides there.
+    tex, corr = texture_stats(a[4:-4, 4:-4], b[4:-4, 4:-4])
+    print("uniform slab: mean %.3f, pixel std %.4f, texture std %.4f, corr %.3f"
+          % (a.mean(), a.std(), tex, corr))
+    assert 0.55 < a.mean() < 0.95
+    assert tex < 0.015 and corr < 0.1, (tex, corr)
+
+
+def test_pigment_is_colored(standin, tmp_path):
+    """The stand-in's quinacridone-rose band renders pink: more red than green."""
+    from pencilvox.core import framing
+    _, info, rgb = _scan(str(tmp_path / "pig.png"), standin.path, res=(80, 60), samples=8)
+    h, w, _ = rgb.shape
+    # Band: x in [1/8, 7/8) of the sheet, y in [1/3, 1/2); image row 0 here is
+    # the bottom (y = 0) because Blender's pixels start bottom-left.
+    band = rgb[int(h * 0.36):int(h * 0.47), int(w * 0.2):int(w * 0.8)]
+    paper = rgb[int(h * 0.65):int(h * 0.9), int(w * 0.2):int(w * 0.8)]
+    br, bg = band[..., 0].mean(), band[..., 1].mean()
+    pr, pg = paper[..., 0].mean(), paper[..., 1].mean()
+    print("band r %.3f g %.3f, paper r %.3f g %.3f" % (br, bg, pr, pg))
+    assert br - bg > 0.15 and abs(pr - pg) < 0.05
+
+
+def test_raking_preset_renders(canvas, tmp_path):
+    from pencilvox.core import framing
+    _, _, rgb = _scan(str(tmp_path / "rake.png"), canvas.path, preset="raking",
+                      res=(80, 60), samples=4)
+    sun = bpy.data.objects["Pencilvox Sun"]
+    assert sun["pencilvox_sun_elevation"] == framing.RAKING_SUN_ELEVATION_DEG
+    lum = luminance(rgb)
+    assert 0.2 < lum.mean() < 0.98 and lum.std() > 0.02
+
+
+def test_cycles_mesh_offset_bug_is_why_we_rename(standin, tmp_path):
+    """Documents the Cycles behaviour core/cycles_workaround.py works around.
+
+    With a Volume name whose hash gives Cycles' largest bounding-mesh offset,
+    the 0.02 mm sheet disappears (only the dim world is left).  If this test
+    starts failing, Cycles fixed the offset and the renaming can go.
+    """
+    from pencilvox import scene_setup, volumes
+    from pencilvox.core import cycles_workaround as cw
+    ob, info = volumes.import_canvas(standin.path)
+    bad = next("bad%d" % i for i in range(100000) if cw.face_overlap_avoidance("bad%d" % i) > 0.09)
+    ob.data.name = bad
+    assert ob.data.name == bad
+    scene_setup.apply_preset(bpy.context.scene, ob, samples=2, resolution=(40, 30),
+                             volume_bounces=2)
+    lum = luminance(load_image_rgb(render_to(str(tmp_path / "bad.png"))))
+    assert lum.mean() < 0.2 and lum.std() < 0.01, (lum.mean(), lum.std())

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `pencilvox draw`: a drawing document (optionally continuing a canvas) to .vdb.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+#include "cli/progress_bar.h"
+#include "core/composition.h"
+#include "core/document.h"
+#include "core/drawing.h"
+#include "io/atomic_output.h"
+#include "io/canvas_file.h"
+
+namespace pencilvox::cli {
+
+namespace {
+struct DrawOptions {
+  std::string document, output, from, report;
+};
+
+Json canvas_totals(const Canvas& c) {
+  const Composition comp = measure_composition(c);
+  return Json{{"size", {c.size_x(), c.size_y(), c.size_z()}},
+              {"paper_depth", c.paper_depth()},
+              {"pigment_total", comp.pigment_total},
+              {"pigment_voxels", comp.pigment_voxels}};
+}
+}  // namespace
+
+Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
+  auto opt = std::make_shared<DrawOptions>();
+  CLI::App* sub = app.add_subcommand("draw", "apply a drawing document and save the canvas as .vdb");
+  sub->add_option("document", opt->document, "drawing document (pencilvox.drawing/1 JSON)")->required();
+  sub->add_option("-o,--output", opt->output, "output .vdb file")->required();
+  sub->add_option("--from", opt->from, "continue this canvas (.vdb) instead of making new paper");
+  sub->add_option("--report", opt->report, "write a JSON report of what each operation did");
+  return [opt, &global] {
+    check_output_path(opt->output);
+    if (!opt->report.empty()) check_output_path(opt->report);
+    const Document doc = parse_document(read_text_file(opt->document));
+    const auto start = std::chrono::steady_clock::now();
+    Json report{{"document", opt->document}};
+    Drawing drawing = [&] {
+      ProgressBar bar(global.quiet);
+      if (opt->from.empty()) {
+        Drawing d = make_paper(doc, bar, global.max_memory_bytes());
+        report["before"] = canvas_totals(d.canvas);
+        apply_operations(d, doc, bar);
+        return d;
+      }
+      Drawing d = read_drawing_vdb(opt->from);
+      report["from"] = opt->from;
+      report["before"] = canvas_totals(d.canvas);
+      continue_drawing(d, doc, bar);
+      return d;
+    }();
+    report["operations"] = Json::array();
+    report["after"] = canvas_totals(drawing.canvas);
+    report["seconds"] = seconds_since(start);
+    write_drawing_vdb(drawing, opt->output);
+    if (!opt->report.empty()) write_text_file(opt->report, report.dump(2) + "\n");
+    if (!global.quiet)
+      std::printf("%s: %zu operations applied, pigment total %.3f, %.2f s\n", opt->output.c_str(),
+                  drawing.applied_operations, report["after"]["pigment_total"].get<double>(), seconds_since(start));
+  };
+}
+
+}  // namespace pencilvox::cli

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `pencilvox render`: a Cycles image of a document or a canvas, through
+// Blender in the background and the add-on's batch entry point.
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+#include "cli/progress_bar.h"
+#include "core/document.h"
+#include "core/drawing.h"
+#include "core/error.h"
+#include "io/atomic_output.h"
+#include "io/canvas_file.h"
+
+extern char** environ;
+
+namespace pencilvox::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+struct RenderOptions {
+  std::string input, output, preset = "scan", resolution, blender;
+  int samples = 0;
+};
+
+std::string batch_script() {
+  if (const char* env = std::getenv("PENCILVOX_BATCH_SCRIPT")) return env;
+  return std::string(PENCILVOX_SOURCE_DIR) + "/addon/pencilvox/batch_render.py";
+}
+
+/// Runs a program, passing its output through; returns its exit status.
+int run(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int err = posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (err != 0)
+    throw InputError(fmt::format("cannot start '{}': {} (install Blender or set --blender / BLENDER)", args[0],
+                                 std::strerror(err)));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error("waitpid failed");
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+}  // namespace
+
+Runner add_render_command(CLI::App& app, GlobalOptions& global) {
+  auto opt = std::make_shared<RenderOptions>();
+  CLI::App* sub = app.add_subcommand("render", "render a document or a .vdb canvas with Cycles (runs blender -b)");
+  sub->add_option("input", opt->input, "drawing document (.json) or canvas (.vdb)")->required();
+  sub->add_option("-o,--output", opt->output, "output image (.png or .exr)")->required();
+  sub->add_option("--preset", opt->preset, "scan or raking")->check(CLI::IsMember({"scan", "raking"}))->capture_default_str();
+  sub->add_option("--samples", opt->samples, "Cycles samples (default: the batch script's)")->check(CLI::Range(1, 65536));
+  sub->add_option("--resolution", opt->resolution, "image size WxH (default: the sheet's aspect, 1 px per column up to 1600)");
+  sub->add_option("--blender", opt->blender, "Blender executable (default: $BLENDER or blender)");
+  return [opt, &global] {
+    check_output_path(opt->output);
+    if (!opt->resolution.empty()) parse_size("--resolution", opt->resolution);
+    const auto start = std::chrono::steady_clock::now();
+    std::string vdb = opt->input;
+    std::string temporary;
+    if (fs::path(opt->input).extension() != ".vdb") {
+      const Document doc = parse_document(read_text_file(opt->input));
+      Drawing drawing = [&] {
+        ProgressBar bar(global.quiet);
+        return draw_document(doc, bar, global.max_memory_bytes());
+      }();
+      temporary = (fs::temp_directory_path() / fmt::format("pencilvox-render-{}.vdb", ::getpid())).string();
+      write_drawing_vdb(drawing, temporary);
+      vdb = temporary;
+    } else {
+      read_drawing_vdb(vdb);  // a bad file fails here, with its reason, not in Blender
+    }
+    const char* env_blender = std::getenv("BLENDER");
+    const std::string blender = !opt->blender.empty() ? opt->blender : env_blender ? env_blender : "blender";
+    std::vector<std::string> args = {blender, "-b", "--factory-startup", "--python-exit-code", "1",
+                                     "--python", batch_script(), "--", "--vdb", vdb, "-o", opt->output,
+                                     "--preset", opt->preset};
+    if (opt->samples > 0) args.insert(args.end(), {"--samples", std::to_string(opt->samples)});
+    if (!opt->resolution.empty()) args.insert(args.end(), {"--resolution", opt->resolution});
+    const int status = run(args);
+    std::error_code ec;
+    if (!temporary.empty()) fs::remove(temporary, ec);
+    if (status != 0) throw std::runtime_error(fmt::format("Blender failed (exit status {}); see its output above", status));
+    if (!global.quiet) std::printf("%s: rendered in %.1f s\n", opt->output.c_str(), seconds_since(start));
+  };
+}
+
+}  // namespace pencilvox::cli

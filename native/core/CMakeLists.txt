@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The core: voxel state, drawing document and the sub-models. No OpenVDB, OIIO,
+# Python or Blender here (DESIGN section 1).
+add_library(pencilvox_core STATIC
+  canvas.cpp
+  composition.cpp
+  document.cpp
+  drawing.cpp
+  json_reader.cpp
+  large_buffer.cpp
+  optics.cpp
+  paper.cpp
+  paper_presets.cpp
+)
+target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)
+target_link_libraries(pencilvox_core PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_options(pencilvox_core PRIVATE -Wall -Wextra)

@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/// @file canvas.h
+/// @brief The voxel state of one drawing: paper, pigment and the height field.
+///
+/// Axes and units are those of DESIGN section 2: voxel (i, j, k) covers
+/// [i, i+1) x [j, j+1) x [k, k+1), x and y on the sheet, z up, the paper in
+/// 0 <= k < paper_depth. Paper (pulp, talc) is dense over the paper layers and
+/// stored column by column, x slowest and z fastest: index (i*ny + j)*depth + k.
+/// That is OpenVDB's Dense LayoutZYX and a C-ordered numpy array [x, y, z],
+/// so both views need no copy. Pigment lives only where something was drawn,
+/// in tiles of kTile x kTile columns over the whole height of the canvas.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/large_buffer.h"
+
+namespace pencilvox {
+
+/// An RGB triple of Kubelka-Munk coefficients (or amounts of them).
+struct Rgb {
+  float r = 0.f, g = 0.f, b = 0.f;
+  Rgb& operator+=(const Rgb& o) { r += o.r; g += o.g; b += o.b; return *this; }
+  friend Rgb operator*(const Rgb& a, float s) { return {a.r * s, a.g * s, a.b * s}; }
+  friend bool operator==(const Rgb& a, const Rgb& b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+};
+
+/// One voxel's pigment: amount (volume fraction) and its extensive optics.
+struct PigmentVoxel {
+  float amount = 0.f;
+  Rgb k;  ///< sum of amount x K
+  Rgb s;  ///< sum of amount x S
+};
+
+struct CanvasShape {
+  int size_x = 0, size_y = 0;
+  int paper_depth = 0;  ///< layers that hold paper
+  int size_z = 0;       ///< all layers, paper_depth plus headroom for pigment
+  float voxel_size_mm = 0.02f;
+  float solid_threshold = 0.5f;
+};
+
+class Canvas {
+ public:
+  static constexpr int kTile = 16;  ///< pigment tile edge, in columns
+  /// Largest canvas height the 16-bit height field can describe.
+  static constexpr int kMaxSizeZ = 65535;
+
+  /// Allocates an empty canvas (air everywhere). Throws InputError when the
+  /// shape is not valid.
+  explicit Canvas(const CanvasShape& shape);
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+  Canvas(Canvas&&) noexcept;
+  Canvas& operator=(Canvas&&) noexcept;
+  ~Canvas();
+
+  /// Bytes that a canvas of this shape needs before any pigment is drawn.
+  static std::size_t estimate_bytes(const CanvasShape& shape);
+
+  const CanvasShape& shape() const { return shape_; }
+  int size_x() const { return shape_.size_x; }
+  int size_y() const { return shape_.size_y; }
+  int size_z() const { return shape_.size_z; }
+  int paper_depth() const { return shape_.paper_depth; }
+  float solid_threshold() const { return shape_.solid_threshold; }
+  bool contains(int i, int j) const { return i >= 0 && j >= 0 && i < size_x() && j < size_y(); }
+
+  // ---- paper (dense over the paper layers) ---------------------------------
+  std::size_t paper_index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(i) * size_y() + j) * paper_depth() + k;
+  }
+  float* pulp_data() { return pulp_.data(); }
+  float* talc_data() { return talc_.data(); }
+  const float* pulp_data() const { return pulp_.data(); }
+  const float* talc_data() const { return talc_.data(); }
+  std::size_t paper_voxel_count() const { return pulp_.size(); }
+  float pulp(int i, int j, int k) const { return k < paper_depth() ? pulp_[paper_index(i, j, k)] : 0.f; }
+  float talc(int i, int j, int k) const { return k < paper_depth() ? talc_[paper_index(i, j, k)] : 0.f; }
+
+  // ---- pigment (sparse tiles) ----------------------------------------------
+  PigmentVoxel pigment(int i, int j, int k) const;
+  /// Adds to one voxel's pigment. The caller keeps occupancy <= 1.
+  void add_pigment(int i, int j, int k, const PigmentVoxel& add);
+  /// Replaces one voxel's pigment.
+  void set_pigment(int i, int j, int k, const PigmentVoxel& value);
+  /// Grows the canvas in z (never shrinks); pigment above is air.
+  void ensure_size_z(int size_z);
+  /// Visits every allocated pigment voxel with a non-zero amount, tile by tile
+  /// in a fixed order: f(i, j, k, const PigmentVoxel&).
+  template <class F>
+  void for_each_pigment(F&& f) const;
+  /// Sum of all pigment amounts, accumulated in double in a fixed order.
+  double total_pigment() const;
+  std::size_t allocated_tiles() const;
+
+  // ---- occupancy and the height field --------------------------------------
+  float occupancy(int i, int j, int k) const;
+  bool solid(int i, int j, int k) const { return occupancy(i, j, k) >= solid_threshold(); }
+  /// h(x, y) = 1 + the highest solid k of the column, or 0 (DESIGN 2).
+  int height(int i, int j) const { return height_[static_cast<std::size_t>(j) * size_x() + i]; }
+  /// Row-major height field, index j * size_x + i.
+  const std::uint16_t* height_data() const { return height_.data(); }
+  void update_height(int i, int j);
+  /// Recomputes every column, in parallel.
+  void rebuild_height();
+
+ private:
+  struct Tile;
+  Tile* tile(int i, int j) const;
+  Tile& tile_for_write(int i, int j);
+  std::size_t tile_slot(int i, int j) const {
+    return static_cast<std::size_t>(j / kTile) * tiles_x_ + i / kTile;
+  }
+
+  CanvasShape shape_;
+  LargeArray<float> pulp_, talc_;
+  LargeArray<std::uint16_t> height_;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<std::unique_ptr<Tile>> tiles_;
+};
+
+/// Tile storage: columns in x-major order (like the paper), z fastest; K and S
+/// interleaved RGB per voxel.
+struct Canvas::Tile {
+  int size_z = 0;
+  std::vector<float> amount;  ///< kTile * kTile * size_z
+  std::vector<float> k, s;    ///< 3 * kTile * kTile * size_z
+  explicit Tile(int nz)
+      : size_z(nz), amount(std::size_t(kTile) * kTile * nz, 0.f),
+        k(3 * amount.size(), 0.f), s(3 * amount.size(), 0.f) {}
+  std::size_t index(int li, int lj, int kk) const {
+    return (static_cast<std::size_t>(li) * kTile + lj) * size_z + kk;
+  }
+};
+
+template <class F>
+void Canvas::for_each_pigment(F&& f) const {
+  for (int tj = 0; tj < tiles_y_; ++tj)
+    for (int ti = 0; ti < tiles_x_; ++ti) {
+      const Tile* t = tiles_[static_cast<std::size_t>(tj) * tiles_x_ + ti].get();
+      if (!t) continue;
+      for (int li = 0; li < kTile; ++li) {
+        const int i = ti * kTile + li;
+        if (i >= size_x()) break;
+        for (int lj = 0; lj < kTile; ++lj) {
+          const int j = tj * kTile + lj;
+          if (j >= size_y()) break;
+          for (int kk = 0; kk < t->size_z; ++kk) {
+            const std::size_t n = t->index(li, lj, kk);
+            const float a = t->amount[n];
+            if (a == 0.f) continue;
+            PigmentVoxel v{a, {t->k[3 * n], t->k[3 * n + 1], t->k[3 * n + 2]},
+                           {t->s[3 * n], t->s[3 * n + 1], t->s[3 * n + 2]}};
+            f(i, j, kk, v);
+          }
+        }
+      }
+    }
+}
+
+}  // namespace pencilvox

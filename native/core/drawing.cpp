@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/drawing.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/paper.h"
+
+namespace pencilvox {
+
+void check_memory(const PaperParams& paper, std::size_t max_bytes) {
+  const std::size_t need = Canvas::estimate_bytes(paper_shape(paper));
+  if (need > max_bytes)
+    throw InputError(fmt::format("paper: a {} x {} x {} canvas needs {:.2f} GiB, more than the limit of {:.2f} GiB "
+                                 "(raise it with --max-memory)",
+                                 paper.size_x, paper.size_y, paper.depth, double(need) / (1 << 30),
+                                 double(max_bytes) / (1 << 30)));
+}
+
+Drawing make_paper(const Document& doc, ProgressSink& progress, std::size_t max_bytes) {
+  check_memory(doc.paper, max_bytes);
+  Drawing d{doc.source, 0, Canvas(paper_shape(doc.paper))};
+  // The stored document keeps paper, seed and pencils; operations are added
+  // as they are applied, so the file always says exactly what it holds.
+  d.document["operations"] = Json::array();
+  generate_paper(d.canvas, doc.paper, doc.seed, progress);
+  return d;
+}
+
+void apply_operations(Drawing& drawing, const Document& doc, ProgressSink& progress) {
+  if (doc.operations.empty()) return;
+  progress.begin("operations");
+  for (const Operation& op : doc.operations) {
+    // No tool is implemented yet; the parser refuses them. Keep the promise
+    // that nothing is ever skipped silently.
+    throw InputError(fmt::format("{}.tool: the '{}' tool is not available in this version of Pencilvox", op.path,
+                                 op.tool));
+  }
+  progress.end();
+}
+
+Drawing draw_document(const Document& doc, ProgressSink& progress, std::size_t max_bytes) {
+  Drawing d = make_paper(doc, progress, max_bytes);
+  apply_operations(d, doc, progress);
+  return d;
+}
+
+void continue_drawing(Drawing& drawing, const Document& doc, ProgressSink& progress) {
+  if (doc.source.contains("paper") && drawing.document.contains("paper") &&
+      doc.source["paper"] != drawing.document["paper"])
+    throw InputError("paper: differs from the paper of the canvas being continued; leave it out or make it equal");
+  Json& pencils = drawing.document["pencils"];
+  if (doc.source.contains("pencils"))
+    for (auto it = doc.source["pencils"].begin(); it != doc.source["pencils"].end(); ++it) {
+      if (pencils.contains(it.key()) && pencils[it.key()] != it.value())
+        throw InputError(fmt::format("pencils.{}: defined differently in the canvas being continued", it.key()));
+      pencils[it.key()] = it.value();
+    }
+  if (pencils.empty()) drawing.document.erase("pencils");
+  apply_operations(drawing, doc, progress);
+}
+
+}  // namespace pencilvox

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/// @file optics.h
+/// @brief Kubelka-Munk coefficients of pencils (DESIGN section 5).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/canvas.h"
+
+namespace pencilvox {
+
+/// K and S per unit pigment amount.
+struct KubelkaMunk {
+  Rgb k, s;
+};
+
+struct NamedPigment {
+  std::string name;
+  KubelkaMunk km;
+};
+
+/// The pigments of Curtis et al. 1997, figure 5.
+const std::vector<NamedPigment>& named_pigments();
+/// Nullptr when the name is unknown.
+const NamedPigment* find_named_pigment(const std::string& name);
+
+/// sRGB (0..1, gamma encoded) to linear reflectance.
+float srgb_to_linear(float c);
+/// Inverts an sRGB colour on linear reflectance: S = 1 per channel and
+/// K = S (1 - R)^2 / (2 R), R clamped to [0.001, 0.999] so K stays finite.
+KubelkaMunk km_from_srgb(float r, float g, float b);
+/// Parses "#rrggbb"; false when malformed.
+bool parse_hex_color(const std::string& text, float rgb[3]);
+
+}  // namespace pencilvox

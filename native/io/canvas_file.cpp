@@ -1,0 +1,306 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "io/canvas_file.h"
+
+#include <fmt/format.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "core/large_buffer.h"
+#include "io/atomic_output.h"
+
+namespace pencilvox {
+
+namespace {
+
+using openvdb::Coord;
+using openvdb::CoordBBox;
+using openvdb::FloatGrid;
+using openvdb::Vec3SGrid;
+using DenseZYX = openvdb::tools::Dense<float, openvdb::tools::LayoutZYX>;
+
+void init_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+constexpr const char* kPulp = "pulp";
+constexpr const char* kTalc = "talc";
+constexpr const char* kPigment = "pigment";
+constexpr const char* kDensity = "density";
+constexpr const char* kPigmentK = "pigment_k";
+constexpr const char* kPigmentS = "pigment_s";
+
+CoordBBox paper_bbox(const Canvas& c) {
+  return CoordBBox(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.paper_depth() - 1));
+}
+
+template <class GridT>
+typename GridT::Ptr new_grid(const char* name, const openvdb::math::Transform::Ptr& xform) {
+  auto grid = GridT::create(typename GridT::ValueType(0));
+  grid->setName(name);
+  grid->setTransform(xform);
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  return grid;
+}
+
+/// A dense paper array (x slowest, z fastest) as a sparse grid: zeros stay inactive.
+FloatGrid::Ptr paper_grid(const char* name, const Canvas& c, const float* data,
+                          const openvdb::math::Transform::Ptr& xform) {
+  auto grid = new_grid<FloatGrid>(name, xform);
+  const DenseZYX dense(paper_bbox(c), const_cast<float*>(data));
+  openvdb::tools::copyFromDense(dense, *grid, 0.f);
+  return grid;
+}
+
+}  // namespace
+
+void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
+  init_openvdb();
+  const Canvas& c = drawing.canvas;
+  auto xform = openvdb::math::Transform::createLinearTransform(double(c.shape().voxel_size_mm) / 1000.0);
+
+  openvdb::GridPtrVec grids;
+  grids.push_back(paper_grid(kPulp, c, c.pulp_data(), xform));
+  grids.push_back(paper_grid(kTalc, c, c.talc_data(), xform));
+
+  // Occupancy of the paper layers, pigment added below.
+  LargeArray<float> occupancy(c.paper_voxel_count());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, c.paper_voxel_count(), 1 << 16),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t n = r.begin(); n < r.end(); ++n)
+                        occupancy[n] = c.pulp_data()[n] + c.talc_data()[n];
+                    });
+  auto pigment = new_grid<FloatGrid>(kPigment, xform);
+  auto pigment_k = new_grid<Vec3SGrid>(kPigmentK, xform);
+  auto pigment_s = new_grid<Vec3SGrid>(kPigmentS, xform);
+  std::vector<std::pair<Coord, float>> pigment_above_paper;
+  {
+    auto a = pigment->getAccessor();
+    auto ak = pigment_k->getAccessor();
+    auto as = pigment_s->getAccessor();
+    c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+      const Coord ijk(i, j, k);
+      a.setValue(ijk, v.amount);
+      ak.setValue(ijk, openvdb::Vec3s(v.k.r, v.k.g, v.k.b));
+      as.setValue(ijk, openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
+      if (k < c.paper_depth()) occupancy[c.paper_index(i, j, k)] += v.amount;
+      else pigment_above_paper.emplace_back(ijk, v.amount);
+    });
+  }
+  auto density = paper_grid(kDensity, c, occupancy.data(), xform);
+  {
+    auto a = density->getAccessor();
+    for (const auto& [ijk, amount] : pigment_above_paper) a.setValue(ijk, amount);
+  }
+  grids.push_back(pigment);
+  grids.push_back(density);
+  grids.push_back(pigment_k);
+  grids.push_back(pigment_s);
+
+  openvdb::MetaMap meta;
+  meta.insertMeta("pencilvox_format", openvdb::StringMetadata(kVdbFormat));
+  meta.insertMeta("pencilvox_size_x", openvdb::Int64Metadata(c.size_x()));
+  meta.insertMeta("pencilvox_size_y", openvdb::Int64Metadata(c.size_y()));
+  meta.insertMeta("pencilvox_size_z", openvdb::Int64Metadata(c.size_z()));
+  meta.insertMeta("pencilvox_paper_depth", openvdb::Int64Metadata(c.paper_depth()));
+  meta.insertMeta("pencilvox_voxel_size_mm", openvdb::FloatMetadata(c.shape().voxel_size_mm));
+  meta.insertMeta("pencilvox_solid_threshold", openvdb::FloatMetadata(c.solid_threshold()));
+  meta.insertMeta("pencilvox_document", openvdb::StringMetadata(drawing.document.dump()));
+  meta.insertMeta("pencilvox_applied_operations",
+                  openvdb::Int64Metadata(static_cast<std::int64_t>(drawing.applied_operations)));
+
+  write_atomically(path, [&](const std::string& temporary) {
+    try {
+      openvdb::io::File file(temporary);
+      file.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK |
+                          (openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
+                                                                       : openvdb::io::COMPRESS_ZIP));
+      file.write(grids, meta);
+      file.close();
+    } catch (const openvdb::Exception& e) {
+      throw InputError(fmt::format("{}: cannot write: {}", path, e.what()));
+    }
+  });
+}
+
+namespace {
+
+[[noreturn]] void bad_file(const std::string& path, const std::string& why) {
+  throw InputError(fmt::format("{}: {}", path, why));
+}
+
+template <class MetaT>
+auto meta_value(const openvdb::MetaMap& meta, const std::string& path, const char* key) {
+  auto m = meta.getMetadata<MetaT>(key);
+  if (!m) bad_file(path, fmt::format("metadata '{}' is missing or of the wrong type", key));
+  return m->value();
+}
+
+std::int64_t meta_int(const openvdb::MetaMap& meta, const std::string& path, const char* key, std::int64_t lo,
+                      std::int64_t hi) {
+  const std::int64_t v = meta_value<openvdb::Int64Metadata>(meta, path, key);
+  if (v < lo || v > hi) bad_file(path, fmt::format("metadata '{}' must be in [{}, {}], got {}", key, lo, hi, v));
+  return v;
+}
+
+template <class GridT>
+typename GridT::Ptr read_grid(openvdb::io::File& file, const std::string& path, const char* name,
+                              const char* type_name) {
+  if (!file.hasGrid(name)) bad_file(path, fmt::format("missing grid '{}'", name));
+  openvdb::GridBase::Ptr base;
+  try {
+    base = file.readGrid(name);
+  } catch (const openvdb::Exception& e) {
+    bad_file(path, fmt::format("grid '{}' cannot be read (truncated or damaged file?): {}", name, e.what()));
+  } catch (const std::exception& e) {
+    bad_file(path, fmt::format("grid '{}' cannot be read (truncated or damaged file?): {}", name, e.what()));
+  }
+  auto grid = openvdb::gridPtrCast<GridT>(base);
+  if (!grid) bad_file(path, fmt::format("grid '{}' must be of type {}, is {}", name, type_name, base->valueType()));
+  return grid;
+}
+
+void check_inside(const openvdb::GridBase& grid, const CoordBBox& allowed, const std::string& path) {
+  const CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  if (box.empty()) return;
+  if (!allowed.isInside(box))
+    bad_file(path, fmt::format("grid '{}' has voxels in {} .. {}, outside the canvas {} .. {}", grid.getName(),
+                               box.min().asVec3i().str(), box.max().asVec3i().str(), allowed.min().asVec3i().str(),
+                               allowed.max().asVec3i().str()));
+}
+
+void check_unit_range(const float* data, std::size_t n, const char* name, const std::string& path) {
+  std::atomic<bool> bad{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i)
+      if (!(data[i] >= 0.f && data[i] <= 1.f)) bad.store(true);
+  });
+  if (bad) bad_file(path, fmt::format("grid '{}' has values outside [0, 1] or not finite", name));
+}
+
+}  // namespace
+
+Drawing read_drawing_vdb(const std::string& path) {
+  init_openvdb();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) bad_file(path, "no such file");
+  if (std::filesystem::is_directory(path, ec)) bad_file(path, "is a folder, not a .vdb file");
+  openvdb::io::File file(path);
+  try {
+    file.open(/*delayLoad=*/false);
+  } catch (const std::exception& e) {
+    bad_file(path, fmt::format("not a readable OpenVDB file: {}", e.what()));
+  }
+  const openvdb::MetaMap::Ptr meta = file.getMetadata();
+  auto format = meta->getMetadata<openvdb::StringMetadata>("pencilvox_format");
+  if (!format) bad_file(path, "not a Pencilvox canvas (no 'pencilvox_format' metadata)");
+  const std::string prefix = "pencilvox.vdb/";
+  if (format->value() != kVdbFormat) {
+    const std::string& f = format->value();
+    if (f.rfind(prefix, 0) == 0 && f.size() > prefix.size() && f.size() < prefix.size() + 9 &&
+        f.find_first_not_of("0123456789", prefix.size()) == std::string::npos &&
+        std::stoi(f.substr(prefix.size())) > 1)
+      bad_file(path, fmt::format("written by a newer Pencilvox ('{}'); this version reads '{}'", f, kVdbFormat));
+    bad_file(path, fmt::format("unknown format '{}'; this version reads '{}'", f, kVdbFormat));
+  }
+
+  CanvasShape shape;
+  shape.size_x = static_cast<int>(meta_int(*meta, path, "pencilvox_size_x", 1, 32768));
+  shape.size_y = static_cast<int>(meta_int(*meta, path, "pencilvox_size_y", 1, 32768));
+  shape.paper_depth = static_cast<int>(meta_int(*meta, path, "pencilvox_paper_depth", 1, 255));
+  shape.size_z = static_cast<int>(meta_int(*meta, path, "pencilvox_size_z", shape.paper_depth, Canvas::kMaxSizeZ));
+  shape.voxel_size_mm = meta_value<openvdb::FloatMetadata>(*meta, path, "pencilvox_voxel_size_mm");
+  shape.solid_threshold = meta_value<openvdb::FloatMetadata>(*meta, path, "pencilvox_solid_threshold");
+  const std::int64_t applied = meta_int(*meta, path, "pencilvox_applied_operations", 0, INT64_MAX);
+  Json document;
+  try {
+    document = parse_json_text(meta_value<openvdb::StringMetadata>(*meta, path, "pencilvox_document"),
+                               "metadata 'pencilvox_document'");
+  } catch (const InputError& e) {
+    bad_file(path, e.what());
+  }
+
+  std::unique_ptr<Drawing> d;
+  try {
+    d.reset(new Drawing{document, static_cast<std::size_t>(applied), Canvas(shape)});
+  } catch (const InputError& e) {
+    bad_file(path, e.what());
+  }
+  Canvas& c = d->canvas;
+
+  const CoordBBox paper = paper_bbox(c);
+  const CoordBBox whole(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.size_z() - 1));
+  auto pulp = read_grid<FloatGrid>(file, path, kPulp, "float");
+  auto talc = read_grid<FloatGrid>(file, path, kTalc, "float");
+  auto pigment = read_grid<FloatGrid>(file, path, kPigment, "float");
+  read_grid<FloatGrid>(file, path, kDensity, "float");  // derived; present in every file
+  auto pigment_k = read_grid<Vec3SGrid>(file, path, kPigmentK, "vec3s");
+  auto pigment_s = read_grid<Vec3SGrid>(file, path, kPigmentS, "vec3s");
+  file.close();
+
+  check_inside(*pulp, paper, path);
+  check_inside(*talc, paper, path);
+  check_inside(*pigment, whole, path);
+  for (auto [grid, data] : {std::pair{pulp, c.pulp_data()}, std::pair{talc, c.talc_data()}}) {
+    DenseZYX dense(paper, data);
+    openvdb::tools::copyToDense(*grid, dense);
+    check_unit_range(data, c.paper_voxel_count(), grid->getName().c_str(), path);
+  }
+
+  auto ak = pigment_k->getConstAccessor();
+  auto as = pigment_s->getConstAccessor();
+  for (auto it = pigment->cbeginValueOn(); it; ++it) {
+    const float amount = *it;
+    if (!(amount >= 0.f && amount <= 1.f))
+      bad_file(path, fmt::format("grid 'pigment' has amount {} at {}; amounts are in [0, 1]", amount,
+                                 it.getCoord().asVec3i().str()));
+    if (!it.isVoxelValue())
+      bad_file(path, "grid 'pigment' has active tiles; Pencilvox writes voxels only");
+    const Coord ijk = it.getCoord();
+    const openvdb::Vec3s k = ak.getValue(ijk), s = as.getValue(ijk);
+    for (int ch = 0; ch < 3; ++ch)
+      if (!std::isfinite(k[ch]) || !std::isfinite(s[ch]) || k[ch] < 0.f || s[ch] < 0.f)
+        bad_file(path, fmt::format("grids 'pigment_k'/'pigment_s' have a negative or non-finite value at {}",
+                                   ijk.asVec3i().str()));
+    c.set_pigment(ijk.x(), ijk.y(), ijk.z(), {amount, {k[0], k[1], k[2]}, {s[0], s[1], s[2]}});
+  }
+  // K and S only ever travel with pigment: optics where there is no pigment
+  // would be dropped on the floor, so they are an error, not a detail.
+  auto pa = pigment->getConstAccessor();
+  for (auto* g : {pigment_k.get(), pigment_s.get()})
+    for (auto it = g->cbeginValueOn(); it; ++it)
+      if (pa.getValue(it.getCoord()) == 0.f)
+        bad_file(path, fmt::format("grid '{}' has a value at {} where there is no pigment", g->getName(),
+                                   it.getCoord().asVec3i().str()));
+  c.rebuild_height();
+  return std::move(*d);
+}
+
+std::vector<GridSummary> list_grids(const std::string& path) {
+  init_openvdb();
+  openvdb::io::File file(path);
+  try {
+    file.open();
+  } catch (const std::exception& e) {
+    bad_file(path, fmt::format("not a readable OpenVDB file: {}", e.what()));
+  }
+  std::vector<GridSummary> out;
+  for (const auto& g : *file.readAllGridMetadata()) {
+    GridSummary s{g->getName(), g->valueType(), 0};
+    if (auto count = g->getMetadata<openvdb::Int64Metadata>("file_voxel_count")) s.active_voxels = count->value();
+    out.push_back(s);
+  }
+  file.close();
+  return out;
+}
+
+}  // namespace pencilvox

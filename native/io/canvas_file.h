@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/// @file canvas_file.h
+/// @brief Drawings as OpenVDB files (docs/FILE_FORMAT.md). The only place
+/// that knows OpenVDB: the core stays free of it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/drawing.h"
+
+namespace pencilvox {
+
+inline constexpr const char* kVdbFormat = "pencilvox.vdb/1";
+
+/// Writes every grid (compressed) and the metadata, atomically.
+void write_drawing_vdb(const Drawing& drawing, const std::string& path);
+
+/// Reads a drawing back, exactly as written. Throws InputError naming the
+/// file and the problem: not a VDB file, truncated, a newer format, a missing
+/// grid, a grid of the wrong type, voxels outside the canvas or values out
+/// of range.
+Drawing read_drawing_vdb(const std::string& path);
+
+struct GridSummary {
+  std::string name, type;
+  std::uint64_t active_voxels = 0;
+};
+
+/// The grids of a file, without reading their voxels.
+std::vector<GridSummary> list_grids(const std::string& path);
+
+}  // namespace pencilvox

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "core/composition.h"
+#include "core/drawing.h"
+#include "core/error.h"
+#include "core/paper.h"
+#include "tests/paper_fixture.h"
+#include "tests/reference_oda.h"
+
+using namespace pencilvox;
+using pencilvox::testing::small_paper_document;
+
+namespace {
+
+bool same_paper(const Canvas& a, const Canvas& b) {
+  const std::size_t bytes = a.paper_voxel_count() * sizeof(float);
+  return a.paper_voxel_count() == b.paper_voxel_count() && std::memcmp(a.pulp_data(), b.pulp_data(), bytes) == 0 &&
+         std::memcmp(a.talc_data(), b.talc_data(), bytes) == 0;
+}
+
+Drawing paper_with_threads(const Document& doc, int threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  return make_paper(doc);
+}
+
+}  // namespace
+
+TEST(Paper, SameSeedSameVoxelsWhateverTheThreadCount) {
+  const Document doc = small_paper_document(11);
+  const Drawing one = paper_with_threads(doc, 1);
+  const Drawing two = paper_with_threads(doc, 2);
+  const Drawing again = paper_with_threads(doc, 2);
+  EXPECT_TRUE(same_paper(one.canvas, two.canvas));
+  EXPECT_TRUE(same_paper(two.canvas, again.canvas));
+  const Drawing other = paper_with_threads(small_paper_document(12), 2);
+  EXPECT_FALSE(same_paper(one.canvas, other.canvas));
+}
+
+TEST(Paper, TalcOnlyFillsWhatPulpLeavesFree) {
+  const Drawing with_talc = make_paper(small_paper_document(5));
+  const Drawing no_talc = make_paper(small_paper_document(5, R"("talc": {"count": 0})"));
+  const Canvas& a = with_talc.canvas;
+  const Canvas& b = no_talc.canvas;
+  double talc_sum = 0;
+  for (std::size_t n = 0; n < a.paper_voxel_count(); ++n) {
+    // P stays as it was: (L - P) U P never moves pulp.
+    ASSERT_EQ(a.pulp_data()[n], b.pulp_data()[n]);
+    ASSERT_LE(a.pulp_data()[n] + a.talc_data()[n], 1.f + 1e-6f);
+    ASSERT_GE(a.talc_data()[n], 0.f);
+    ASSERT_EQ(b.talc_data()[n], 0.f);
+    talc_sum += a.talc_data()[n];
+  }
+  EXPECT_GT(talc_sum / double(a.paper_voxel_count()), 0.05);
+  // Where pulp is saturated there is no room, hence no talc.
+  for (std::size_t n = 0; n < a.paper_voxel_count(); ++n)
+    if (a.pulp_data()[n] == 1.f) ASSERT_EQ(a.talc_data()[n], 0.f);
+}
+
+TEST(Paper, CompositionMatchesTheGrids) {
+  const Drawing d = make_paper(small_paper_document(3));
+  const Canvas& c = d.canvas;
+  const Composition comp = measure_composition(c);
+  double pulp = 0, talc = 0;
+  for (std::size_t n = 0; n < c.paper_voxel_count(); ++n) pulp += c.pulp_data()[n], talc += c.talc_data()[n];
+  const double volume = double(c.size_x()) * c.size_y() * c.paper_depth();
+  EXPECT_NEAR(comp.pulp_share, pulp / volume, 1e-9);
+  EXPECT_NEAR(comp.talc_share, talc / volume, 1e-9);
+  EXPECT_NEAR(comp.pulp_share + comp.talc_share + comp.air_share, 1.0, 1e-12);
+  EXPECT_GT(comp.air_share, 0.05);  // paper is porous
+  EXPECT_GT(comp.pulp_share, comp.talc_share);
+  EXPECT_EQ(comp.pigment_total, 0.0);
+}
+
+TEST(Paper, PrimitiveSharesAreTableOnes) {
+  // DESIGN 4.1: No. 1 is 84 / 16 by the primitives' own volumes, No. 2 72 / 28.
+  const Document one = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-1"}})");
+  const Document two = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-2"}})");
+  EXPECT_NEAR(primitive_shares(one.paper).pulp_share(), 0.842, 0.002);
+  EXPECT_NEAR(primitive_shares(two.paper).pulp_share(), 0.719, 0.002);
+  const Document three = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-3"}})");
+  EXPECT_NEAR(primitive_shares(three.paper).pulp_share(), 0.67994, 0.005);
+}
+
+TEST(Paper, SurfaceHasReliefThatAProbeOfRadiusFourPartlyCannotReach) {
+  const Drawing d = make_paper(small_paper_document(7));
+  const Canvas& c = d.canvas;
+  const Composition comp = measure_composition(c);
+  EXPECT_GT(comp.height_stddev, 0.4);
+  EXPECT_GE(comp.height_max - comp.height_min, 3);
+  std::vector<double> h(std::size_t(c.size_x()) * c.size_y());
+  for (int j = 0; j < c.size_y(); ++j)
+    for (int i = 0; i < c.size_x(); ++i) h[std::size_t(j) * c.size_x() + i] = c.height(i, j);
+  const std::vector<double> oda = pencilvox::testing::reference_oda(h, c.size_x(), c.size_y(), 4);
+  std::size_t inaccessible = 0;
+  for (double v : oda) {
+    ASSERT_GE(v, -1e-9);
+    inaccessible += v >= 0.5;
+  }
+  const double share = double(inaccessible) / double(oda.size());
+  // Pits the lead cannot reach, but most of the sheet it can: strokes scratch.
+  EXPECT_GT(share, 0.05);
+  EXPECT_LT(share, 0.6);
+}
+
+TEST(Paper, FibersFollowTheMachineDirection) {
+  // Along the fibers density varies slowly, across them quickly: compare the
+  // mean squared difference of neighbouring surface heights in x and in y.
+  for (double direction : {0.0, 90.0}) {
+    const Drawing d = make_paper(
+        small_paper_document(9, "\"machine_direction_deg\": " + std::to_string(direction) + R"(, "talc": {"count": 0})"));
+    const Canvas& c = d.canvas;
+    double dx = 0, dy = 0;
+    for (int j = 0; j + 1 < c.size_y(); ++j)
+      for (int i = 0; i + 1 < c.size_x(); ++i) {
+        double here = 0, right = 0, up = 0;
+        for (int k = 0; k < c.paper_depth(); ++k)
+          here += c.pulp(i, j, k), right += c.pulp(i + 1, j, k), up += c.pulp(i, j + 1, k);
+        dx += (right - here) * (right - here);
+        dy += (up - here) * (up - here);
+      }
+    if (direction == 0.0) EXPECT_LT(dx * 1.5, dy);
+    else EXPECT_LT(dy * 1.5, dx);
+  }
+}
+
+TEST(Paper, CancelStopsAndThrows) {
+  struct CancelAtOnce : ProgressSink {
+    bool update(double) override { return false; }
+  } cancel;
+  EXPECT_THROW(make_paper(small_paper_document(1), cancel), Cancelled);
+}
+
+TEST(Paper, MemoryLimitNamesTheSize) {
+  const Document doc = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"size": [30000, 30000], "depth": 200}})");
+  try {
+    make_paper(doc, null_progress(), std::size_t(1) << 30);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("30000 x 30000 x 200 canvas needs 1342.81 GiB, more than the limit of 1.00 GiB"), std::string::npos) << e.what();
+  }
+}
