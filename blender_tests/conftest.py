@@ -31,6 +31,14 @@ def pytest_report_header(config):
             "blender %s, python %s" % (bpy.app.version_string, sys.version.split()[0])]
 
 
+_USED = []
+
+
+def pytest_terminal_summary(terminalreporter):
+    for c in _USED:
+        terminalreporter.write_line("pencilvox test canvas: %s (%s)" % (c.source, c.detail))
+
+
 class Canvas:
     """A test .vdb and where it came from ("cli" or "stand-in")."""
 
@@ -59,7 +67,7 @@ def canvas(request, tmp_path_factory):
     else:
         standin_canvas.write_canvas(out, seed=3)
         c = Canvas(out, "stand-in", "blender_tests/standin_canvas.py seed 3")
-    print("\n[canvas] using %s canvas: %s" % (c.source, c.detail), file=sys.__stdout__, flush=True)
+    _USED.append(c)
     return c
 
 

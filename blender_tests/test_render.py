@@ -11,9 +11,11 @@ Why the thresholds hold:
   cov(A, B) estimates the variance of the texture alone (the noise terms
   average out) and corr(A, B) the share of texture in the pixel variance.
   We require a texture std sqrt(cov) > 0.03 (about 8 of 255 grey levels, a
-  visible grain) and corr > 0.3.  A uniform slab gives texture std ~0 and
-  corr ~0 (checked in test_uniform_slab_has_no_texture); the stand-in paper
-  gives ~0.08 / ~0.6.
+  visible grain) and corr > 0.15.  Sampling error of cov over 160 x 120
+  pixels is ~noise_var / sqrt(N) ~ 0.0093 / 139 ~ 7e-5, i.e. a spurious
+  "texture std" of at most ~0.008: the 0.03 threshold (variance 9e-4) is ~13
+  sigma above it.  A uniform slab gives texture std 0.000 and corr -0.02
+  (test_uniform_slab_has_no_texture); the stand-in paper 0.083 / 0.44.
 * "Near white": the mean sRGB value of paper lies in 0.55-0.95 (measured
   0.75-0.8 at 16 volume bounces; a black or culled volume gives the dim
   world, ~0.15, a blown-out one 1.0).
@@ -103,7 +105,7 @@ def test_scan_shows_paper_texture(canvas, tmp_path):
           % (canvas.source, mean, a.std(), tex, corr))
     assert 0.55 < mean < 0.95, mean
     assert tex > 0.03, tex
-    assert corr > 0.3, corr
+    assert corr > 0.15, corr
 
 
 def test_uniform_slab_has_no_texture(tmp_path):

@@ -39,7 +39,8 @@ def make_parser():
                    help="image to write (.png, .exr, .jpg, .tif)")
     p.add_argument("--samples", type=int, default=16, help="Cycles samples (default 16)")
     p.add_argument("--resolution", default=None,
-                   help="WxH, or W (height from the sheet's aspect); default 800 wide")
+                   help="WxH, or W (height from the sheet's aspect); "
+                        "default 1 px per column, at most 1600 wide")
     p.add_argument("--preset", choices=("scan", "raking"), default="scan",
                    help="scan: top-down, 45 deg sun; raking: top-down, 10 deg sun")
     p.add_argument("--sun-azimuth", type=float, default=None,

@@ -119,23 +119,39 @@ std::size_t Canvas::allocated_tiles() const {
 }
 
 float Canvas::occupancy(int i, int j, int k) const {
-  float o = pigment(i, j, k).amount;
+  // Always (pulp + talc) + pigment, in this order, wherever occupancy is
+  // summed (height field, density grid), so the solid test agrees bit for bit.
+  float o = 0.f;
   if (k < paper_depth()) {
     const std::size_t n = paper_index(i, j, k);
-    o += pulp_[n] + talc_[n];
+    o = pulp_[n] + talc_[n];
   }
-  return o;
+  return o + pigment(i, j, k).amount;
 }
 
 void Canvas::update_height(int i, int j) {
   int h = 0;
   const Tile* t = tile(i, j);
-  const int top = t ? t->size_z : paper_depth();
-  for (int k = top - 1; k >= 0; --k)
-    if (solid(i, j, k)) {
-      h = k + 1;
-      break;
+  const float threshold = solid_threshold();
+  const float* pulp = pulp_.data() + paper_index(i, j, 0);
+  const float* talc = talc_.data() + paper_index(i, j, 0);
+  if (!t) {
+    // Paper only: the common case, straight from the dense arrays.
+    for (int k = paper_depth() - 1; k >= 0; --k)
+      if (pulp[k] + talc[k] >= threshold) {
+        h = k + 1;
+        break;
+      }
+  } else {
+    const float* amount = t->amount.data() + t->index(i % kTile, j % kTile, 0);
+    for (int k = t->size_z - 1; k >= 0; --k) {
+      const float o = amount[k] + (k < paper_depth() ? pulp[k] + talc[k] : 0.f);
+      if (o >= threshold) {
+        h = k + 1;
+        break;
+      }
     }
+  }
   height_[static_cast<std::size_t>(j) * size_x() + i] = static_cast<std::uint16_t>(h);
 }
 

@@ -75,7 +75,7 @@ Json parse_json_text(const std::string& text, const std::string& what) {
   Json j;
   try {
     j = Json::parse(text, StrictCallback{&keys, &problem}, /*allow_exceptions=*/true, /*ignore_comments=*/false);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
     std::string msg = e.what();
     const auto pos = msg.find("] ");

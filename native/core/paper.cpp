@@ -361,6 +361,11 @@ class PaperBuilder {
     }
   }
 
+  /// Densities on a grid of 1/4096: far finer than any optical effect, and
+  /// the zero low bits let the compressed .vdb shrink by half (exact either
+  /// way). 1 - p stays on the grid, so (L - P) U P stays exact too.
+  static float quantize(float v) { return std::round(v * 4096.f) * (1.f / 4096.f); }
+
   /// Clamps the sums and applies (L - P) U P: talc only where pulp left room.
   void combine() {
     float* pulp = canvas_.pulp_data();
@@ -368,9 +373,9 @@ class PaperBuilder {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, canvas_.paper_voxel_count(), 1 << 16),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t n = r.begin(); n < r.end(); ++n) {
-                          const float p = std::min(pulp[n], 1.f);
+                          const float p = quantize(std::min(pulp[n], 1.f));
                           pulp[n] = p;
-                          talc[n] = std::min(talc[n], 1.f - p);
+                          talc[n] = quantize(std::min(talc[n], 1.f - p));
                         }
                       });
   }

@@ -294,7 +294,8 @@ std::vector<GridSummary> list_grids(const std::string& path) {
     bad_file(path, fmt::format("not a readable OpenVDB file: {}", e.what()));
   }
   std::vector<GridSummary> out;
-  for (const auto& g : *file.readAllGridMetadata()) {
+  const openvdb::GridPtrVecPtr all = file.readAllGridMetadata();  // keep it alive through the loop
+  for (const auto& g : *all) {
     GridSummary s{g->getName(), g->valueType(), 0};
     if (auto count = g->getMetadata<openvdb::Int64Metadata>("file_voxel_count")) s.active_voxels = count->value();
     out.push_back(s);

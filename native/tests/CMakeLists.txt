@@ -9,7 +9,7 @@ target_link_libraries(pencilvox_tests PRIVATE pencilvox_core GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(pencilvox_tests DISCOVERY_TIMEOUT 60)
 
-if(TARGET pencilvox_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_canvas_file.cpp)
+if(TARGET pencilvox_io)
   add_executable(pencilvox_io_tests test_canvas_file.cpp test_image_file.cpp)
   target_link_libraries(pencilvox_io_tests PRIVATE pencilvox_io GTest::gtest_main)
   gtest_discover_tests(pencilvox_io_tests DISCOVERY_TIMEOUT 60)

@@ -83,7 +83,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"(, "paper": {"pulp": {"radius": 0}})", "paper.pulp.radius: must be in (0, 64], got 0"},
         BadCase{R"(, "paper": {"pulp": {"radius": "4"}})", "paper.pulp.radius: must be a number, got a string"},
         BadCase{R"(, "paper": {"pulp": {"raduis": 4}})", "paper.pulp: unknown field 'raduis'"},
-        BadCase{R"(, "paper": {"talc": {"density": 1e999}})", "document: a number is too large to represent (infinite)"},
+        BadCase{R"(, "paper": {"talc": {"density": 1e999}})", "document: invalid JSON: number overflow parsing '1e999'"},
         BadCase{R"(, "paper": {"size": [100]})", "paper.size: must be an array of 2 numbers, got 1 items"},
         BadCase{R"(, "paper": {"size": [100, 0]})", "paper.size[1]: must be in [1, 32768], got 0"},
         BadCase{R"(, "paper": {"size": [100.5, 10]})", "paper.size[0]: must be an integer, got 100.5"},

@@ -11,7 +11,8 @@ import re
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
-DEFAULT_WIDTH = 800
+DEFAULT_WIDTH = 800          # the UI's default image width
+DEFAULT_MAX_WIDTH = 1600     # batch default: 1 px per column, at most this wide
 MAX_SIDE = 16384
 
 # Scanner-like key light for "scan", grazing light for "raking" (5-15 degrees).
@@ -40,7 +41,8 @@ def render_resolution(size_x: int, size_y: int, width: Optional[int] = None,
                       height: Optional[int] = None) -> Tuple[int, int]:
     """Image size in the sheet's aspect ratio.
 
-    Only a width (or nothing: DEFAULT_WIDTH) -> height = round(width * sy / sx).
+    Only a width -> height = round(width * sy / sx); nothing -> one pixel per
+    column, at most DEFAULT_MAX_WIDTH wide (what the CLI's ``render`` documents).
     Only a height -> width from it. Both -> as given (see ``aspect_error``).
     """
     if size_x <= 0 or size_y <= 0:
@@ -49,7 +51,7 @@ def render_resolution(size_x: int, size_y: int, width: Optional[int] = None,
         return int(width), int(height)
     if width is None and height is not None:
         return max(1, int(round(height * size_x / size_y))), int(height)
-    w = int(width) if width is not None else DEFAULT_WIDTH
+    w = int(width) if width is not None else min(int(size_x), DEFAULT_MAX_WIDTH)
     return w, max(1, int(round(w * size_y / size_x)))
 
 

@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# _pencilvox for /usr/bin/python3 (3.11), the Python Blender embeds:
+# configure with -DPython3_EXECUTABLE=/usr/bin/python3.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 REQUIRED CONFIG)
+pybind11_add_module(_pencilvox
+  module.cpp
+  py_canvas.cpp
+  py_drawing.cpp
+  py_files.cpp
+)
+target_link_libraries(_pencilvox PRIVATE pencilvox_io)
+# OpenVDB inside a module with hidden visibility crashes in
+# openvdb::initialize() (TOOLCHAIN.md).
+set_target_properties(_pencilvox PROPERTIES CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF)

@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/// @file bindings.h
+/// @brief One binding function per core area; module.cpp calls them all.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace pencilvox::python {
+
+void bind_canvas(pybind11::module_& m);
+void bind_drawing(pybind11::module_& m);
+void bind_files(pybind11::module_& m);
+
+}  // namespace pencilvox::python

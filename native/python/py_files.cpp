@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Canvases to and from .vdb files.
+#include <pybind11/stl.h>
+
+#include "io/canvas_file.h"
+#include "python/bindings.h"
+
+namespace py = pybind11;
+
+namespace pencilvox::python {
+
+void bind_files(py::module_& m) {
+  m.def("write_vdb", [](const Drawing& d, const std::string& path) {
+        py::gil_scoped_release release;
+        write_drawing_vdb(d, path);
+      }, py::arg("canvas"), py::arg("path"), "Writes all grids and metadata to a .vdb, atomically.");
+  m.def("read_vdb", [](const std::string& path) {
+        py::gil_scoped_release release;
+        return new Drawing(read_drawing_vdb(path));
+      }, py::arg("path"), py::return_value_policy::take_ownership, "Reads a canvas back, exactly as written.");
+  m.def("list_grids", [](const std::string& path) {
+        py::list out;
+        for (const auto& g : list_grids(path)) {
+          py::dict d;
+          d["name"] = g.name, d["type"] = g.type, d["active_voxels"] = g.active_voxels;
+          out.append(d);
+        }
+        return out;
+      }, py::arg("path"), "The grids of a .vdb file: name, type, active voxel count.");
+}
+
+}  // namespace pencilvox::python

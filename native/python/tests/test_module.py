@@ -1,0 +1,123 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The _pencilvox module as Python and the add-on use it."""
+import json
+import threading
+import time
+
+import numpy as np
+import pyopenvdb as vdb
+import pytest
+
+import _pencilvox as pv
+
+SMALL = {"format": "pencilvox.drawing/1", "seed": 3, "paper": {"preset": "small"}}
+
+
+@pytest.fixture(scope="module")
+def small():
+    return pv.draw(json.dumps(SMALL))
+
+
+def test_arrays_are_views_of_the_canvas_not_copies(small):
+    pulp = small.pulp
+    assert pulp.shape == (256, 192, 6) and pulp.dtype == np.float32
+    assert pulp.base is small
+    assert not pulp.flags.writeable
+    # Two views see the same memory.
+    assert np.shares_memory(small.pulp, pulp)
+    assert small.height.shape == (256, 192)
+    assert small.height.base is small
+
+
+def test_view_keeps_the_canvas_alive():
+    canvas = pv.paper("small", seed=5)
+    pulp = canvas.pulp
+    expected = float(pulp.sum())
+    del canvas
+    assert float(pulp.sum()) == expected
+
+
+def test_height_is_one_plus_highest_solid_voxel(small):
+    occupancy = small.pulp.astype(np.float64) + small.talc
+    solid = (small.pulp + small.talc) >= small.solid_threshold
+    top = np.where(solid.any(axis=2), small.paper_depth - np.argmax(solid[:, :, ::-1], axis=2), 0)
+    assert np.array_equal(top, small.height)
+    assert occupancy.max() <= 1.0 + 1e-6
+
+
+def test_composition_matches_the_arrays(small):
+    comp = small.composition()
+    assert comp["pulp"] == pytest.approx(float(small.pulp.astype(np.float64).mean()), rel=1e-9)
+    assert comp["talc"] == pytest.approx(float(small.talc.astype(np.float64).mean()), rel=1e-9)
+    assert comp["pulp"] + comp["talc"] + comp["air"] == pytest.approx(1.0)
+
+
+def test_bad_documents_raise_value_error_naming_the_path():
+    with pytest.raises(ValueError, match=r"^paper\.pulp\.count: must be in \[0, 100000000\], got -5$"):
+        pv.draw(json.dumps({"format": "pencilvox.drawing/1", "paper": {"pulp": {"count": -5}}}))
+    with pytest.raises(ValueError, match=r"operations\[0\]: unknown field|operations\[0\]\.tool"):
+        pv.validate_document(json.dumps({"format": "pencilvox.drawing/1", "operations": [{"tool": "smudge"}]}))
+
+
+def test_long_calls_release_the_gil():
+    progress = pv.Progress()
+    doc = json.dumps({"format": "pencilvox.drawing/1", "paper": {"preset": "demo"}})
+    worker = threading.Thread(target=pv.draw, args=(doc, progress))
+    ticks = 0
+    worker.start()
+    while worker.is_alive():
+        ticks += 1
+        time.sleep(0.002)
+    worker.join()
+    assert ticks > 5, "the main thread did not run while the solver worked"
+    assert progress.fraction == 1.0
+
+
+def test_cancel_raises_cancelled():
+    progress = pv.Progress()
+    progress.cancel()
+    with pytest.raises(pv.Cancelled):
+        pv.draw(json.dumps(SMALL), progress)
+
+
+def test_vdb_round_trip_is_exact(small, tmp_path):
+    path = str(tmp_path / "small.vdb")
+    pv.write_vdb(small, path)
+    back = pv.read_vdb(path)
+    assert back.size == small.size
+    assert np.array_equal(back.pulp, small.pulp)
+    assert np.array_equal(back.talc, small.talc)
+    assert np.array_equal(back.height, small.height)
+    assert json.loads(back.document) == json.loads(small.document)
+
+
+def test_pyopenvdb_reads_the_file_as_documented(small, tmp_path):
+    path = str(tmp_path / "small.vdb")
+    pv.write_vdb(small, path)
+    grids, meta = vdb.readAll(path)
+    by_name = {g.name: g for g in grids}
+    assert set(by_name) == {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
+    assert isinstance(by_name["pulp"], vdb.FloatGrid)
+    assert isinstance(by_name["pigment_k"], vdb.Vec3SGrid)
+    assert meta["pencilvox_format"] == "pencilvox.vdb/1"
+    assert meta["pencilvox_size_x"] == 256 and meta["pencilvox_size_y"] == 192
+    assert meta["pencilvox_paper_depth"] == 6
+    assert json.loads(meta["pencilvox_document"])["paper"]["preset"] == "small"
+    # Voxel size in metres, so Blender shows the sheet at its real size.
+    assert by_name["pulp"].transform.voxelSize()[0] == pytest.approx(0.02e-3)
+    # Index (i, j, k) is voxel (x, y, z).
+    dense = np.zeros((256, 192, 6), dtype=np.float32)
+    by_name["pulp"].copyToArray(dense, ijk=(0, 0, 0))
+    assert np.array_equal(dense, small.pulp)
+    density = np.zeros((256, 192, 6), dtype=np.float32)
+    by_name["density"].copyToArray(density, ijk=(0, 0, 0))
+    assert np.array_equal(density, small.pulp + small.talc)
+
+
+def test_unreadable_files_raise_value_error(tmp_path):
+    bad = tmp_path / "bad.vdb"
+    bad.write_text("not a vdb")
+    with pytest.raises(ValueError, match="not a readable OpenVDB file"):
+        pv.read_vdb(str(bad))
+    with pytest.raises(ValueError, match="no such file"):
+        pv.read_vdb(str(tmp_path / "none.vdb"))

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <tuple>
+
+#include "core/error.h"
+#include "io/canvas_file.h"
+#include "tests/paper_fixture.h"
+
+using namespace pencilvox;
+namespace fs = std::filesystem;
+
+namespace {
+
+class CanvasFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pencilvox-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+std::string error_of(const std::string& path) {
+  try {
+    read_drawing_vdb(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+Drawing drawing_with_pigment() {
+  Drawing d = make_paper(pencilvox::testing::small_paper_document(4));
+  d.canvas.add_pigment(10, 20, 5, {0.25f, {0.1f, 0.2f, 0.3f}, {0.4f, 0.5f, 0.6f}});
+  d.canvas.add_pigment(255, 191, 9, {0.5f, {1.f, 2.f, 3.f}, {0.f, 0.f, 1.f}});  // above the paper: grows in z
+  d.canvas.rebuild_height();
+  return d;
+}
+
+}  // namespace
+
+TEST_F(CanvasFile, RoundTripIsExact) {
+  const Drawing d = drawing_with_pigment();
+  write_drawing_vdb(d, path("a.vdb"));
+  const Drawing r = read_drawing_vdb(path("a.vdb"));
+  const Canvas &a = d.canvas, &b = r.canvas;
+  ASSERT_EQ(a.size_x(), b.size_x());
+  ASSERT_EQ(a.size_y(), b.size_y());
+  ASSERT_EQ(a.size_z(), b.size_z());
+  ASSERT_EQ(a.paper_depth(), b.paper_depth());
+  EXPECT_EQ(a.shape().voxel_size_mm, b.shape().voxel_size_mm);
+  const std::size_t bytes = a.paper_voxel_count() * sizeof(float);
+  EXPECT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.talc_data(), b.talc_data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
+  EXPECT_EQ(a.total_pigment(), b.total_pigment());
+  for (auto [i, j, k] : {std::tuple{10, 20, 5}, std::tuple{255, 191, 9}}) {
+    const PigmentVoxel p = a.pigment(i, j, k), q = b.pigment(i, j, k);
+    EXPECT_EQ(p.amount, q.amount);
+    EXPECT_TRUE(p.k == q.k);
+    EXPECT_TRUE(p.s == q.s);
+  }
+  EXPECT_EQ(r.document, d.document);
+  EXPECT_EQ(r.applied_operations, d.applied_operations);
+  // And once more: what was read writes the same grids.
+  write_drawing_vdb(r, path("b.vdb"));
+  const Drawing r2 = read_drawing_vdb(path("b.vdb"));
+  EXPECT_EQ(std::memcmp(r2.canvas.pulp_data(), a.pulp_data(), bytes), 0);
+}
+
+TEST_F(CanvasFile, ListsEveryGridWithItsType) {
+  write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
+  std::map<std::string, std::string> types;
+  for (const auto& g : list_grids(path("a.vdb"))) types[g.name] = g.type;
+  EXPECT_EQ(types.size(), 6u);
+  EXPECT_EQ(types["pulp"], "float");
+  EXPECT_EQ(types["talc"], "float");
+  EXPECT_EQ(types["pigment"], "float");
+  EXPECT_EQ(types["density"], "float");
+  EXPECT_EQ(types["pigment_k"], "vec3s");
+  EXPECT_EQ(types["pigment_s"], "vec3s");
+}
+
+TEST_F(CanvasFile, WritesAtomicallyAndKeepsThePreviousFileOnFailure) {
+  write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
+  const auto before = fs::file_size(path("a.vdb"));
+  EXPECT_THROW(write_drawing_vdb(drawing_with_pigment(), path("missing/a.vdb")), InputError);
+  EXPECT_EQ(fs::file_size(path("a.vdb")), before);
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+TEST_F(CanvasFile, BadFilesAreRefusedWithTheirReason) {
+  EXPECT_EQ(error_of(path("none.vdb")), path("none.vdb") + ": no such file");
+  std::ofstream(path("text.vdb")) << "hello";
+  EXPECT_NE(error_of(path("text.vdb")).find("not a readable OpenVDB file"), std::string::npos);
+  EXPECT_NE(error_of(dir_.string()).find("is a folder"), std::string::npos);
+
+  write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
+  const auto size = fs::file_size(path("a.vdb"));
+  for (double share : {0.02, 0.5, 0.98}) {
+    fs::copy_file(path("a.vdb"), path("cut.vdb"), fs::copy_options::overwrite_existing);
+    fs::resize_file(path("cut.vdb"), static_cast<std::uintmax_t>(size * share));
+    const std::string e = error_of(path("cut.vdb"));
+    EXPECT_EQ(e.rfind(path("cut.vdb") + ": ", 0), 0u) << share << ": " << e;
+  }
+}
