@@ -30,3 +30,24 @@ endif()
 enable_testing()
 add_subdirectory(native)
 add_subdirectory(addon)
+
+# Python and Blender tests join the GoogleTest suites under ctest, so one
+# `ctest` runs everything (scripts/run-tests.sh).
+if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
+  find_program(PENCILVOX_BLENDER blender)
+  add_test(NAME python_module
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/native/python/tests)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT "PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
+  add_test(NAME python_addon_logic
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/addon/tests)
+  set_tests_properties(python_addon_logic PROPERTIES ENVIRONMENT "PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
+  if(PENCILVOX_BLENDER)
+    add_test(NAME blender_tests
+      COMMAND ${PENCILVOX_BLENDER} -b --factory-startup -noaudio --python-exit-code 1
+              --python ${PROJECT_SOURCE_DIR}/blender_tests/run.py --
+              --cli $<TARGET_FILE:pencilvox> --module-dir $<TARGET_FILE_DIR:_pencilvox>)
+    set_tests_properties(blender_tests PROPERTIES TIMEOUT 1800)
+  else()
+    message(WARNING "blender not found: blender_tests are not registered (run scripts/setup-debian.sh)")
+  endif()
+endif()
