@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """(a) The add-on registers and unregisters cleanly."""
 import bpy
-import pytest
 
 OPERATORS = ("import_vdb", "reload_vdb", "setup_render")
 TYPES = ("PENCILVOX_OT_import_vdb", "PENCILVOX_OT_reload_vdb", "PENCILVOX_OT_setup_render",

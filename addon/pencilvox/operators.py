@@ -14,7 +14,7 @@ class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
     """Import a Pencilvox canvas (.vdb) as a volume object with its Cycles material"""
     bl_idname = "pencilvox.import_vdb"
     bl_label = "Import Pencilvox Canvas"
-    bl_options = {'REGISTER', 'UNDO', 'PRESET'}
+    bl_options = {'REGISTER', 'UNDO'}
 
     filename_ext = ".vdb"
     filter_glob: bpy.props.StringProperty(default="*.vdb", options={'HIDDEN'})
@@ -29,7 +29,7 @@ class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
                 self.filepath, collection=context.collection, paper=settings.paper,
                 paper_density=settings.paper_density,
                 pigment_strength=settings.pigment_strength)
-        except CanvasFileError as exc:
+        except (CanvasFileError, ValueError) as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
         for other in context.view_layer.objects:
@@ -37,14 +37,17 @@ class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
         ob.select_set(True)
         context.view_layer.objects.active = ob
         if self.setup_render:
-            _apply(context.scene, ob, settings)
+            try:
+                _apply(context.scene, ob, settings)
+            except (CanvasFileError, ValueError) as exc:
+                self.report({'WARNING'}, "Imported, but the render set-up failed: %s" % exc)
         self.report({'INFO'}, "Imported %s: %s" % (ob.name, info.describe()))
         return {'FINISHED'}
 
 
 def _apply(scene, ob, settings):
-    res = framing.render_resolution(volumes.canvas_info_of(ob).size_x,
-                                    volumes.canvas_info_of(ob).size_y, settings.resolution_x)
+    info = volumes.canvas_info_of(ob)
+    res = framing.render_resolution(info.size_x, info.size_y, settings.resolution_x)
     return scene_setup.apply_preset(scene, ob, preset=settings.preset, samples=settings.samples,
                                     resolution=res,
                                     sun_azimuth_deg=math.degrees(settings.sun_azimuth))

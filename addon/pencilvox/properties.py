@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Scene settings of the add-on (bpy.types.Scene.pencilvox)."""
+import math
+
 import bpy
 
 from .core import framing, optics
@@ -26,7 +28,7 @@ class PencilvoxSettings(bpy.types.PropertyGroup):
         description="Multiplier on the Kubelka-Munk K and S of the pigment")
     preset: bpy.props.EnumProperty(name="Preset", items=PRESET_ITEMS, default="scan")
     sun_azimuth: bpy.props.FloatProperty(
-        name="Sun azimuth", subtype='ANGLE', default=framing.math.radians(framing.DEFAULT_SUN_AZIMUTH_DEG),
+        name="Sun azimuth", subtype='ANGLE', default=math.radians(framing.DEFAULT_SUN_AZIMUTH_DEG),
         description="Direction the light comes from, counter-clockwise from +X")
     samples: bpy.props.IntProperty(name="Samples", min=1, soft_max=1024, default=16)
     resolution_x: bpy.props.IntProperty(

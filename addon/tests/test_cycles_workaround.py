@@ -1,5 +1,4 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-import pytest
 
 from pencilvox.core import cycles_workaround as cw
 

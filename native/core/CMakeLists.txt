@@ -2,6 +2,7 @@
 # The core: voxel state, drawing document and the sub-models. No OpenVDB, OIIO,
 # Python or Blender here (DESIGN section 1).
 add_library(pencilvox_core STATIC
+  accessibility.cpp
   canvas.cpp
   composition.cpp
   document.cpp

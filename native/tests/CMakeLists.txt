@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 find_package(GTest REQUIRED)
 add_executable(pencilvox_tests
+  test_accessibility.cpp
   test_canvas.cpp
   test_document.cpp
   test_paper.cpp

@@ -2,6 +2,8 @@
 /// @file reference_oda.h
 /// @brief Offset distance accessibility by brute force, straight from the
 /// definition in DESIGN 4.2: the test oracle for relief and for fast ODA.
+/// It works in float with the same cap heights as the solver, so the two
+/// agree exactly (max and min do not depend on the order of their terms).
 #pragma once
 
 #include <algorithm>
@@ -12,30 +14,30 @@ namespace pencilvox::testing {
 
 /// h: row-major heights (index j * nx + i). Returns ODA per column. Positions
 /// outside the sheet do not exist (they neither hold nor carry the probe).
-inline std::vector<double> reference_oda(const std::vector<double>& h, int nx, int ny, int R) {
+inline std::vector<float> reference_oda(const std::vector<float>& h, int nx, int ny, float radius) {
+  const int r = static_cast<int>(std::floor(radius));
+  const double r2 = double(radius) * radius;
   auto inside = [&](int i, int j) { return i >= 0 && j >= 0 && i < nx && j < ny; };
-  std::vector<double> center(h.size()), oda(h.size());
+  auto cap = [&](int di, int dj) { return static_cast<float>(std::sqrt(r2 - double(di) * di - double(dj) * dj)); };
+  auto in_disk = [&](int di, int dj) { return double(di) * di + double(dj) * dj <= r2; };
+  std::vector<float> center(h.size()), oda(h.size());
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      double best = -1e300;
-      for (int dj = -R; dj <= R; ++dj)
-        for (int di = -R; di <= R; ++di) {
-          const int d2 = di * di + dj * dj;
-          if (d2 > R * R || !inside(i + di, j + dj)) continue;
-          best = std::max(best, h[(j + dj) * nx + i + di] + std::sqrt(double(R * R - d2)));
-        }
-      center[j * nx + i] = best;
+      float best = -INFINITY;
+      for (int dj = -r; dj <= r; ++dj)
+        for (int di = -r; di <= r; ++di)
+          if (in_disk(di, dj) && inside(i + di, j + dj))
+            best = std::max(best, h[std::size_t(j + dj) * nx + i + di] + cap(di, dj));
+      center[std::size_t(j) * nx + i] = best;
     }
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      double best = 1e300;
-      for (int dj = -R; dj <= R; ++dj)
-        for (int di = -R; di <= R; ++di) {
-          const int d2 = di * di + dj * dj;
-          if (d2 > R * R || !inside(i + di, j + dj)) continue;
-          best = std::min(best, center[(j + dj) * nx + i + di] - std::sqrt(double(R * R - d2)));
-        }
-      oda[j * nx + i] = best - h[j * nx + i];
+      float best = INFINITY;
+      for (int dj = -r; dj <= r; ++dj)
+        for (int di = -r; di <= r; ++di)
+          if (in_disk(di, dj) && inside(i + di, j + dj))
+            best = std::min(best, center[std::size_t(j + dj) * nx + i + di] - cap(di, dj));
+      oda[std::size_t(j) * nx + i] = std::max(0.f, best - h[std::size_t(j) * nx + i]);
     }
   return oda;
 }

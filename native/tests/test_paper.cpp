@@ -93,13 +93,13 @@ TEST(Paper, SurfaceHasReliefThatAProbeOfRadiusFourPartlyCannotReach) {
   const Composition comp = measure_composition(c);
   EXPECT_GT(comp.height_stddev, 0.4);
   EXPECT_GE(comp.height_max - comp.height_min, 3);
-  std::vector<double> h(std::size_t(c.size_x()) * c.size_y());
+  std::vector<float> h(std::size_t(c.size_x()) * c.size_y());
   for (int j = 0; j < c.size_y(); ++j)
     for (int i = 0; i < c.size_x(); ++i) h[std::size_t(j) * c.size_x() + i] = c.height(i, j);
-  const std::vector<double> oda = pencilvox::testing::reference_oda(h, c.size_x(), c.size_y(), 4);
+  const std::vector<float> oda = pencilvox::testing::reference_oda(h, c.size_x(), c.size_y(), 4.f);
   std::size_t inaccessible = 0;
-  for (double v : oda) {
-    ASSERT_GE(v, -1e-9);
+  for (float v : oda) {
+    ASSERT_GE(v, 0.f);
     inaccessible += v >= 0.5;
   }
   const double share = double(inaccessible) / double(oda.size());
