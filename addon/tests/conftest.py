@@ -3,6 +3,8 @@
 import os
 import sys
 
+sys.dont_write_bytecode = True   # keep addon/pencilvox free of __pycache__
+
 ADDON_PARENT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REPO = os.path.dirname(ADDON_PARENT)
 if ADDON_PARENT not in sys.path:

@@ -48,16 +48,15 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
       if (opt->from.empty()) {
         Drawing d = make_paper(doc, bar, global.max_memory_bytes());
         report["before"] = canvas_totals(d.canvas);
-        apply_operations(d, doc, bar);
+        report["operations"] = apply_operations(d, doc, bar);
         return d;
       }
       Drawing d = read_drawing_vdb(opt->from);
       report["from"] = opt->from;
       report["before"] = canvas_totals(d.canvas);
-      continue_drawing(d, doc, bar);
+      report["operations"] = continue_drawing(d, doc, bar);
       return d;
     }();
-    report["operations"] = Json::array();
     report["after"] = canvas_totals(drawing.canvas);
     report["seconds"] = seconds_since(start);
     write_drawing_vdb(drawing, opt->output);

@@ -6,12 +6,15 @@ add_library(pencilvox_core STATIC
   canvas.cpp
   composition.cpp
   document.cpp
+  fixing.cpp
   drawing.cpp
   json_reader.cpp
   large_buffer.cpp
   optics.cpp
   paper.cpp
+  pencil.cpp
   paper_presets.cpp
+  stroke_lanes.cpp
 )
 target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)
 target_link_libraries(pencilvox_core PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt)

@@ -8,7 +8,7 @@
 namespace pencilvox {
 
 const std::vector<ToolInfo>& known_tools() {
-  static const std::vector<ToolInfo> tools = {{"pencil", false}, {"water", false}, {"eraser", false}};
+  static const std::vector<ToolInfo> tools = {{"pencil", true}, {"water", false}, {"eraser", false}};
   return tools;
 }
 
@@ -117,7 +117,7 @@ Pencil read_pencil(const std::string& name, JsonObjectReader r) {
   return pencil;
 }
 
-Operation read_operation(const Json& op, const std::string& path) {
+Operation read_operation(const Json& op, const std::string& path, const std::map<std::string, Pencil>& pencils) {
   if (!op.is_object()) fail_at(path, "must be an object with a 'tool'");
   if (!op.contains("tool")) fail_at(path, "missing field 'tool'");
   if (!op["tool"].is_string()) fail_at(path + ".tool", "must be a string");
@@ -128,7 +128,9 @@ Operation read_operation(const Json& op, const std::string& path) {
     if (tool != t.name) continue;
     if (!t.implemented)
       fail_at(path + ".tool", fmt::format("the '{}' tool is not available in this version of Pencilvox", tool));
-    return {tool, path, op};
+    Operation parsed{tool, path, op, {}};
+    if (tool == "pencil") parsed.action = parse_pencil_stroke(op, path, pencils);
+    return parsed;
   }
   fail_at(path + ".tool", fmt::format("unknown tool '{}' (known: {})", tool, names));
 }
@@ -156,7 +158,7 @@ Document parse_document_json(const Json& json) {
     const Json& ops = doc.raw("operations");
     if (!ops.is_array()) fail_at("operations", "must be an array");
     for (std::size_t i = 0; i < ops.size(); ++i)
-      d.operations.push_back(read_operation(ops[i], fmt::format("operations[{}]", i)));
+      d.operations.push_back(read_operation(ops[i], fmt::format("operations[{}]", i), d.pencils));
   }
   doc.done();
   d.source = json;

@@ -8,31 +8,27 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/json_reader.h"
 #include "core/optics.h"
 #include "core/paper_params.h"
+#include "core/pencil_stroke.h"
+#include "core/pencils.h"
 
 namespace pencilvox {
 
 inline constexpr const char* kDocumentFormat = "pencilvox.drawing/1";
 inline constexpr int kDocumentVersion = 1;
 
-struct Pencil {
-  std::string name;
-  KubelkaMunk km;
-  double hardness = 0.5;       ///< 0 soft (lays down much pigment) .. 1 hard
-  double binder = 0.5;         ///< bonding agent: adhesion and resistance to water
-  double water_soluble = 0.0;  ///< 0 dry pencil .. 1 fully water-soluble
-};
-
-/// One operation of the drawing, kept as its JSON until its tool's model
-/// reads it; `path` is its place in the document ("operations[3]").
+/// One operation of the drawing: its tool's parameters, already validated,
+/// and its JSON as given; `path` is its place in the document.
 struct Operation {
   std::string tool;
   std::string path;
   Json spec;
+  std::variant<PencilStroke> action;
 };
 
 struct Document {

@@ -5,6 +5,8 @@
 
 #include "core/error.h"
 #include "core/paper.h"
+#include "core/pencil.h"
+#include "core/rng.h"
 
 namespace pencilvox {
 
@@ -27,16 +29,37 @@ Drawing make_paper(const Document& doc, ProgressSink& progress, std::size_t max_
   return d;
 }
 
-void apply_operations(Drawing& drawing, const Document& doc, ProgressSink& progress) {
-  if (doc.operations.empty()) return;
+std::vector<Json> apply_operations(Drawing& drawing, const Document& doc, ProgressSink& progress) {
+  std::vector<Json> reports;
+  if (doc.operations.empty()) return reports;
   progress.begin("operations");
-  for (const Operation& op : doc.operations) {
-    // No tool is implemented yet; the parser refuses them. Keep the promise
-    // that nothing is ever skipped silently.
-    throw InputError(fmt::format("{}.tool: the '{}' tool is not available in this version of Pencilvox", op.path,
-                                 op.tool));
+  const float tolerance = static_cast<float>(doc.paper.accessibility_tolerance);
+  for (std::size_t n = 0; n < doc.operations.size(); ++n) {
+    const Operation& op = doc.operations[n];
+    const std::size_t index = drawing.applied_operations;
+    Rng rng(doc.seed, Stream::Operation, index);
+    Json report{{"index", index}, {"tool", op.tool}};
+    if (const auto* stroke = std::get_if<PencilStroke>(&op.action)) {
+      const PencilReport r = apply_pencil(drawing.canvas, *stroke, doc.pencils.at(stroke->pencil), tolerance, rng);
+      report["pencil"] = stroke->pencil;
+      report["footprint_columns"] = r.footprint_columns;
+      report["clipped_columns"] = r.clipped_columns;
+      report["accessible_columns"] = r.accessible_columns;
+      report["convex_edges"] = r.convex_edges;
+      report["peeled"] = r.peeled;
+      report["adhered"] = r.adhered;
+      report["deposited"] = r.deposited;
+    } else {
+      throw InputError(fmt::format("{}.tool: the '{}' tool is not available in this version of Pencilvox", op.path,
+                                   op.tool));
+    }
+    drawing.document["operations"].push_back(op.spec);
+    ++drawing.applied_operations;
+    reports.push_back(std::move(report));
+    if (!progress.update(double(n + 1) / double(doc.operations.size()))) throw Cancelled();
   }
   progress.end();
+  return reports;
 }
 
 Drawing draw_document(const Document& doc, ProgressSink& progress, std::size_t max_bytes) {
@@ -45,7 +68,7 @@ Drawing draw_document(const Document& doc, ProgressSink& progress, std::size_t m
   return d;
 }
 
-void continue_drawing(Drawing& drawing, const Document& doc, ProgressSink& progress) {
+std::vector<Json> continue_drawing(Drawing& drawing, const Document& doc, ProgressSink& progress) {
   if (doc.source.contains("paper") && drawing.document.contains("paper") &&
       doc.source["paper"] != drawing.document["paper"])
     throw InputError("paper: differs from the paper of the canvas being continued; leave it out or make it equal");
@@ -57,7 +80,7 @@ void continue_drawing(Drawing& drawing, const Document& doc, ProgressSink& progr
       pencils[it.key()] = it.value();
     }
   if (pencils.empty()) drawing.document.erase("pencils");
-  apply_operations(drawing, doc, progress);
+  return apply_operations(drawing, doc, progress);
 }
 
 }  // namespace pencilvox

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/canvas.h"
 #include "core/document.h"
@@ -30,10 +31,12 @@ void check_memory(const PaperParams& paper, std::size_t max_bytes);
 Drawing make_paper(const Document& doc, ProgressSink& progress = null_progress(),
                    std::size_t max_bytes = kDefaultMaxMemoryBytes);
 
-/// Applies the document's operations to the drawing, in order, and records
-/// them in its document. Throws InputError for operations this build cannot
-/// apply (the parser already refuses those, so this guards the contract).
-void apply_operations(Drawing& drawing, const Document& doc, ProgressSink& progress = null_progress());
+/// Applies the document's operations to the drawing, in order, records them
+/// in its document and returns one report per operation (what it peeled,
+/// adhered, deposited...). Operation n of a drawing draws its randomness from
+/// stream n of the seed, so continuing a drawing gives the same voxels as
+/// drawing it in one go. Throws Cancelled when the sink asks to stop.
+std::vector<Json> apply_operations(Drawing& drawing, const Document& doc, ProgressSink& progress = null_progress());
 
 /// Builds a whole document: paper, then every operation.
 Drawing draw_document(const Document& doc, ProgressSink& progress = null_progress(),
@@ -42,6 +45,6 @@ Drawing draw_document(const Document& doc, ProgressSink& progress = null_progres
 /// Continues `drawing` with the operations of `doc`. The document's paper, if
 /// given, must equal the drawing's; its pencils are merged (a pencil defined
 /// differently under the same name is an error).
-void continue_drawing(Drawing& drawing, const Document& doc, ProgressSink& progress = null_progress());
+std::vector<Json> continue_drawing(Drawing& drawing, const Document& doc, ProgressSink& progress = null_progress());
 
 }  // namespace pencilvox

@@ -110,8 +110,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"(, "operations": [{"width": 3}])", "operations[0]: missing field 'tool'"},
         BadCase{R"(, "operations": [{"tool": "brush"}])",
                 "operations[0].tool: unknown tool 'brush' (known: pencil, water, eraser)"},
+        BadCase{R"(, "operations": [{"tool": "water"}])",
+                "operations[0].tool: the 'water' tool is not available in this version of Pencilvox"},
         BadCase{R"(, "operations": [{"tool": "pencil"}])",
-                "operations[0].tool: the 'pencil' tool is not available in this version of Pencilvox"}));
+                "operations[0]: missing field 'pencil' (the name of one of the document's pencils)"},
+        BadCase{R"(, "pencils": {"red": {"color": "#ff0000"}}, "operations": [{"tool": "pencil", "pencil": "blue", "points": [[0, 0], [9, 9]]}])",
+                "operations[0].pencil: unknown pencil 'blue' (defined: red)"},
+        BadCase{R"(, "pencils": {"red": {"color": "#ff0000"}}, "operations": [{"tool": "pencil", "pencil": "red", "points": [[0, 0]]}])",
+                "operations[0].points: a stroke needs at least 2 points, got 1"},
+        BadCase{R"(, "pencils": {"red": {"color": "#ff0000"}}, "operations": [{"tool": "pencil", "pencil": "red", "points": [[0, 0], [1, 2, 3]]}])",
+                "operations[0].points[1][2]: must be in [0, 1], got 3"},
+        BadCase{R"(, "pencils": {"red": {"color": "#ff0000"}}, "operations": [{"tool": "pencil", "pencil": "red", "width": -3, "points": [[0, 0], [1, 2]]}])",
+                "operations[0].width: must be in (0, 512], got -3"},
+        BadCase{R"(, "pencils": {"red": {"color": "#ff0000"}}, "operations": [{"tool": "pencil", "pencil": "red", "presure": 1, "points": [[0, 0], [1, 2]]}])",
+                "operations[0]: unknown field 'presure'"}));
 
 TEST(Document, FormatIsRequiredAndVersioned) {
   EXPECT_EQ(error_of("{}"), "format: required, e.g. \"pencilvox.drawing/1\"");

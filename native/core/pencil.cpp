@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/pencil.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/accessibility.h"
+#include "core/error.h"
+#include "core/fixing.h"
+#include "core/json_reader.h"
+#include "core/stroke_lanes.h"
+
+namespace pencilvox {
+
+namespace {
+
+// The model's constants, in pigment amount (voxel volume fractions). They set
+// how much a medium stroke lays down; the parameters scale them.
+constexpr float kPeel = 0.5f;          // shaved at one convex edge, full pressure, softest lead
+constexpr float kLump = 0.08f;         // size of one shaving lump
+constexpr float kScatterMean = 1.5f;   // mean distance (voxels) shavings travel behind the edge
+constexpr float kScatterSide = 0.7f;   // sideways spread of shavings (standard deviation)
+constexpr float kAdhesion = 1.5f;      // laid per accessible column, full pressure, talc top
+
+/// Softness of the lead: how readily it gives pigment.
+float softness(const Pencil& p) { return 1.f - 0.75f * static_cast<float>(p.hardness); }
+
+}  // namespace
+
+PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, const std::map<std::string, Pencil>& pencils) {
+  JsonObjectReader r(spec, path);
+  r.string("tool", "pencil");
+  PencilStroke s;
+  const auto name = r.optional_string("pencil");
+  if (!name) fail_at(path, "missing field 'pencil' (the name of one of the document's pencils)");
+  if (!pencils.count(*name)) {
+    std::string known;
+    for (const auto& [n, p] : pencils) known += (known.empty() ? "" : ", ") + n;
+    fail_at(r.field_path("pencil"), fmt::format("unknown pencil '{}' (defined: {})", *name, known.empty() ? "none" : known));
+  }
+  s.pencil = *name;
+  s.width = static_cast<float>(r.number("width", 8.0, Range::half_open(0, 512)));
+  const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
+  s.attach = static_cast<float>(r.number("attach", 0.5, Range::closed(0, 1)));
+  if (!r.has("points")) fail_at(path, "missing field 'points'");
+  const Json& points = r.raw("points");
+  const std::string pp = r.field_path("points");
+  if (!points.is_array()) fail_at(pp, "must be an array of [x, y] or [x, y, pressure]");
+  if (points.size() < 2) fail_at(pp, fmt::format("a stroke needs at least 2 points, got {}", points.size()));
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const Json& p = points[n];
+    const std::string at = fmt::format("{}[{}]", pp, n);
+    if (!p.is_array() || p.size() < 2 || p.size() > 3) fail_at(at, "must be [x, y] or [x, y, pressure]");
+    const double x = check_number(p[0], at + "[0]", Range::closed(-1e6, 1e6));
+    const double y = check_number(p[1], at + "[1]", Range::closed(-1e6, 1e6));
+    const double q = p.size() == 3 ? check_number(p[2], at + "[2]", Range::closed(0, 1)) : pressure;
+    s.points.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(q)});
+  }
+  r.done();
+  return s;
+}
+
+PencilReport apply_pencil(Canvas& canvas, const PencilStroke& stroke, const Pencil& pencil, float tolerance, Rng& rng) {
+  PencilReport report;
+  const float radius = 0.5f * stroke.width;
+  const float soft = softness(pencil);
+  const float binder = 0.3f + 0.7f * static_cast<float>(pencil.binder);
+  const KubelkaMunk& km = pencil.km;
+  auto fixing = [&] { return rng.uniform() < stroke.attach ? Fixing::Attach : Fixing::Drop; };
+  auto place = [&](int i, int j, float amount) { report.deposited += deposit(canvas, i, j, amount, km, fixing()).placed; };
+
+  for (std::size_t seg = 0; seg + 1 < stroke.points.size(); ++seg) {
+    const StrokePoint& a = stroke.points[seg];
+    const StrokePoint& b = stroke.points[seg + 1];
+    const SegmentFootprint fp = segment_footprint(a.x, a.y, b.x, b.y, stroke.width, canvas.size_x(), canvas.size_y());
+    report.footprint_columns += fp.columns;
+    report.clipped_columns += fp.clipped;
+    if (fp.columns == 0) continue;
+    // Accessibility on the height field as the segment starts.
+    const OdaField oda = compute_oda({canvas.height_data(), canvas.size_x(), canvas.size_y()}, fp.bounds, radius);
+    const float nx = -fp.vy, ny = fp.vx;
+    for (const auto& lane : fp.lanes) {
+      bool previous_accessible = true;  // the lead arrives from outside: no edge at the lane's start
+      int run = 0;
+      for (const LaneColumn& col : lane) {
+        const bool accessible = oda.at(col.x, col.y) < tolerance;
+        if (!accessible) {
+          previous_accessible = false;
+          run = 0;
+          continue;
+        }
+        ++report.accessible_columns;
+        ++run;
+        // The lead is round: it presses hardest on its axis and not at all at
+        // its rim, which gives the stroke its soft edges.
+        const float across = 2.f * col.s / stroke.width;
+        const float pressure = (a.pressure + (b.pressure - a.pressure) * (col.t / fp.length)) *
+                               std::sqrt(std::max(0.f, 1.f - across * across));
+        if (!previous_accessible) {
+          // Convex edge: shavings scattered mainly against the stroke.
+          ++report.convex_edges;
+          const float shaved = kPeel * pressure * soft * static_cast<float>(rng.uniform(0.5, 1.5));
+          const int lumps = std::max(1, static_cast<int>(std::lround(shaved / kLump)));
+          for (int n = 0; n < lumps; ++n) {
+            const float back = 0.5f + static_cast<float>(-std::log(1.0 - rng.uniform())) * kScatterMean;
+            const float side = static_cast<float>(rng.normal()) * kScatterSide;
+            const float x = col.x + 0.5f - fp.vx * back + nx * side;
+            const float y = col.y + 0.5f - fp.vy * back + ny * side;
+            // Shavings that would fly off the sheet land on its edge: never lost.
+            const int i = std::clamp(static_cast<int>(std::floor(x)), 0, canvas.size_x() - 1);
+            const int j = std::clamp(static_cast<int>(std::floor(y)), 0, canvas.size_y() - 1);
+            place(i, j, shaved / lumps);
+          }
+          report.peeled += shaved;
+        }
+        previous_accessible = true;
+        if (run < 2) continue;
+        // Adhesion: talc and pigment accept the lead's pigment.
+        const int h = canvas.height(col.x, col.y);
+        if (h == 0) continue;
+        const float occupancy = canvas.occupancy(col.x, col.y, h - 1);
+        const float accepting = (canvas.talc(col.x, col.y, h - 1) + canvas.pigment(col.x, col.y, h - 1).amount) /
+                                std::max(occupancy, 1e-6f);
+        const float layer = kAdhesion * pressure * binder * soft * std::min(accepting, 1.f) *
+                            static_cast<float>(rng.uniform(0.5, 1.5));
+        if (layer <= 0.f) continue;
+        place(col.x, col.y, layer);
+        report.adhered += layer;
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace pencilvox
