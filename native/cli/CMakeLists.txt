@@ -4,6 +4,7 @@ add_executable(pencilvox
   main.cpp
   cmd_draw.cpp
   cmd_info.cpp
+  cmd_oda.cpp
   cmd_paper.cpp
   cmd_render.cpp
   progress_bar.cpp

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   add(cli::add_paper_command);
   add(cli::add_draw_command);
   add(cli::add_info_command);
+  add(cli::add_oda_command);
   add(cli::add_render_command);
 
   try {

@@ -35,6 +35,16 @@ std::vector<DiskRow> disk_rows(float radius) {
   return rows;
 }
 
+// The inner loops, built for AVX2 too and picked at run time: twice the
+// lanes of the SSE2 baseline on machines that have it.
+__attribute__((target_clones("avx2", "default"))) void max_plus(float* o, const float* s, float cap, int n) {
+  for (int k = 0; k < n; ++k) o[k] = std::max(o[k], s[k] + cap);
+}
+
+__attribute__((target_clones("avx2", "default"))) void min_minus(float* o, const float* s, float cap, int n) {
+  for (int k = 0; k < n; ++k) o[k] = std::min(o[k], s[k] - cap);
+}
+
 Rect clip(Rect r, int nx, int ny) {
   return {std::max(r.x0, 0), std::max(r.y0, 0), std::min(r.x1, nx), std::min(r.y1, ny)};
 }
@@ -63,11 +73,8 @@ void disk_pass(const std::vector<float>& src, const Rect& src_rect, std::vector<
           if (xb <= xa) continue;
           float* o = out + (xa - dst_rect.x0);
           const float* s = in + (xa + dx - src_rect.x0);
-          const int n = xb - xa;
-          if (kDilate)
-            for (int k = 0; k < n; ++k) o[k] = std::max(o[k], s[k] + cap);
-          else
-            for (int k = 0; k < n; ++k) o[k] = std::min(o[k], s[k] - cap);
+          if (kDilate) max_plus(o, s, cap, xb - xa);
+          else min_minus(o, s, cap, xb - xa);
         }
       }
     }

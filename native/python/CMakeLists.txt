@@ -6,6 +6,7 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.10 REQUIRED CONFIG)
 pybind11_add_module(_pencilvox
   module.cpp
+  py_accessibility.cpp
   py_canvas.cpp
   py_drawing.cpp
   py_files.cpp

@@ -7,6 +7,7 @@
 
 namespace pencilvox::python {
 
+void bind_accessibility(pybind11::module_& m);
 void bind_canvas(pybind11::module_& m);
 void bind_drawing(pybind11::module_& m);
 void bind_files(pybind11::module_& m);

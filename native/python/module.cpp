@@ -23,6 +23,7 @@ PYBIND11_MODULE(_pencilvox, m) {
       PyErr_SetString(cancelled.ptr(), e.what());
     }
   });
+  pencilvox::python::bind_accessibility(m);
   pencilvox::python::bind_canvas(m);
   pencilvox::python::bind_drawing(m);
   pencilvox::python::bind_files(m);

@@ -5,6 +5,7 @@ add_executable(pencilvox_tests
   test_canvas.cpp
   test_document.cpp
   test_paper.cpp
+  test_pencil.cpp
 )
 target_link_libraries(pencilvox_tests PRIVATE pencilvox_core GTest::gtest_main)
 include(GoogleTest)

@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The pencil model's behaviour on generated table1 paper (DESIGN 4.3).
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+#include <string>
+
+#include "core/accessibility.h"
+#include "core/drawing.h"
+#include "tests/paper_fixture.h"
+
+using namespace pencilvox;
+
+namespace {
+
+/// A document on the small table1-1 sheet with the given pencils and strokes (JSON fragments).
+Document doc(const std::string& pencils, const std::string& operations, int seed = 5) {
+  return parse_document(R"({"format": "pencilvox.drawing/1", "seed": )" + std::to_string(seed) +
+                        R"(, "paper": {"preset": "small"}, "pencils": {)" + pencils + R"(}, "operations": [)" +
+                        operations + "]}");
+}
+
+std::string stroke(const std::string& pencil, double pressure, double y = 96, double width = 8) {
+  return R"({"tool": "pencil", "pencil": ")" + pencil + R"(", "width": )" + std::to_string(width) +
+         R"(, "pressure": )" + std::to_string(pressure) + R"(, "points": [[20, )" + std::to_string(y) + "], [236, " +
+         std::to_string(y) + "]]}";
+}
+
+double column_pigment(const Canvas& c, int i, int j) {
+  double sum = 0;
+  for (int k = 0; k < c.size_z(); ++k) sum += c.pigment(i, j, k).amount;
+  return sum;
+}
+
+struct StrokeStats {
+  double pigment = 0, coverage = 0;
+};
+
+/// Pigment and the share of columns with pigment in the band y0..y1, x 24..232.
+StrokeStats band(const Canvas& c, int y0, int y1) {
+  StrokeStats s;
+  int n = 0;
+  for (int j = y0; j < y1; ++j)
+    for (int i = 24; i < 232; ++i, ++n) {
+      const double p = column_pigment(c, i, j);
+      s.pigment += p;
+      s.coverage += p > 0.0;
+    }
+  s.coverage /= n;
+  return s;
+}
+
+const char* kRed = R"("red": {"color": "#c0282d", "hardness": 0.4})";
+
+}  // namespace
+
+TEST(Pencil, MediumStrokeLeavesThePitsWhite) {
+  const Document d = doc(kRed, stroke("red", 0.5));
+  Drawing dr = make_paper(d);
+  const auto reports = apply_operations(dr, d);
+  const StrokeStats s = band(dr.canvas, 93, 99);  // the middle of the lead
+  EXPECT_GT(s.coverage, 0.3);
+  EXPECT_LT(s.coverage, 0.95) << "a medium stroke should leave white pits";
+  EXPECT_GT(reports[0]["convex_edges"].get<int>(), 10);
+  EXPECT_GT(reports[0]["peeled"].get<double>(), 0.0);
+  EXPECT_GT(reports[0]["adhered"].get<double>(), 0.0);
+}
+
+TEST(Pencil, MorePressureGivesMorePigmentAndMoreCoverage) {
+  StrokeStats light, heavy;
+  for (double p : {0.25, 0.9}) {
+    const Document d = doc(kRed, stroke("red", p));
+    const Drawing dr = draw_document(d);
+    (p < 0.5 ? light : heavy) = band(dr.canvas, 90, 102);
+  }
+  EXPECT_GT(heavy.pigment, 1.5 * light.pigment);
+  EXPECT_GT(heavy.coverage, light.coverage);
+}
+
+TEST(Pencil, SofterLeadGivesMorePigment) {
+  const Document d = doc(R"("soft": {"color": "#c0282d", "hardness": 0.1}, "hard": {"color": "#c0282d", "hardness": 0.9})",
+                         stroke("soft", 0.5, 60) + "," + stroke("hard", 0.5, 130));
+  const Drawing dr = draw_document(d);
+  EXPECT_GT(band(dr.canvas, 56, 64).pigment, 1.5 * band(dr.canvas, 126, 134).pigment);
+}
+
+TEST(Pencil, PigmentSitsOnAccessibleColumnsAndTalcMoreThanInPits) {
+  const Document d = doc(kRed, stroke("red", 0.5));
+  Drawing dr = make_paper(d);
+  // Accessibility and talc of the paper before the stroke.
+  const OdaField oda = compute_oda({dr.canvas.height_data(), dr.canvas.size_x(), dr.canvas.size_y()},
+                                   {0, 0, dr.canvas.size_x(), dr.canvas.size_y()}, 4.f);
+  std::vector<float> top_talc(std::size_t(dr.canvas.size_x()) * dr.canvas.size_y());
+  for (int j = 0; j < dr.canvas.size_y(); ++j)
+    for (int i = 0; i < dr.canvas.size_x(); ++i) {
+      const int h = dr.canvas.height(i, j);
+      top_talc[std::size_t(j) * dr.canvas.size_x() + i] = h > 0 ? dr.canvas.talc(i, j, h - 1) : 0.f;
+    }
+  apply_operations(dr, d);
+  double on_accessible = 0, in_pits = 0;
+  int n_accessible = 0, n_pits = 0;
+  std::vector<std::pair<float, double>> by_talc;  // accessible columns: (top talc, pigment)
+  for (int j = 93; j < 99; ++j)
+    for (int i = 24; i < 232; ++i) {
+      const double p = column_pigment(dr.canvas, i, j);
+      if (oda.at(i, j) < 0.5f) {
+        on_accessible += p, ++n_accessible;
+        by_talc.emplace_back(top_talc[std::size_t(j) * dr.canvas.size_x() + i], p);
+      } else {
+        in_pits += p, ++n_pits;
+      }
+    }
+  ASSERT_GT(n_pits, 20);
+  EXPECT_GT(on_accessible / n_accessible, 2.0 * in_pits / n_pits);
+  // The quarter of accessible columns richest in talc against the poorest.
+  std::sort(by_talc.begin(), by_talc.end());
+  const std::size_t quarter = by_talc.size() / 4;
+  double poor = 0, rich = 0;
+  for (std::size_t n = 0; n < quarter; ++n) poor += by_talc[n].second, rich += by_talc[by_talc.size() - 1 - n].second;
+  EXPECT_GT(rich, 1.3 * poor);
+}
+
+TEST(Pencil, TwoPencilsMixExtensively) {
+  // Pencil a absorbs only red, b only green: in every voxel pigment_k holds
+  // each pencil's amount exactly, and the amounts add up.
+  const Document d = doc(R"("a": {"k": [1, 0, 0], "s": [1, 1, 1]}, "b": {"k": [0, 1, 0], "s": [1, 1, 1]})",
+                         stroke("a", 0.6) + "," + stroke("b", 0.6, 97));
+  Drawing dr = make_paper(d);
+  const auto reports = apply_operations(dr, d);
+  double ka = 0, kb = 0;
+  int mixed = 0;
+  dr.canvas.for_each_pigment([&](int, int, int, const PigmentVoxel& v) {
+    EXPECT_NEAR(v.k.r + v.k.g, v.amount, 1e-6f);
+    EXPECT_NEAR(v.s.r, v.amount, 1e-6f);
+    EXPECT_EQ(v.k.b, 0.f);
+    ka += v.k.r, kb += v.k.g;
+    mixed += v.k.r > 0.f && v.k.g > 0.f;
+  });
+  EXPECT_GT(mixed, 50) << "the second pencil should land on the first's pigment";
+  EXPECT_NEAR(ka, reports[0]["deposited"].get<double>(), 1e-3);
+  EXPECT_NEAR(kb, reports[1]["deposited"].get<double>(), 1e-3);
+}
+
+TEST(Pencil, NamedPigmentCarriesItsCoefficients) {
+  const Document d = doc(R"("rose": {"pigment": "quinacridone_rose"})", stroke("rose", 0.6));
+  const Drawing dr = draw_document(d);
+  int voxels = 0;
+  dr.canvas.for_each_pigment([&](int, int, int, const PigmentVoxel& v) {
+    ++voxels;
+    EXPECT_NEAR(v.k.g / v.amount, 1.47f, 1e-4f);
+    EXPECT_NEAR(v.s.r / v.amount, 0.05f, 1e-5f);
+  });
+  EXPECT_GT(voxels, 100);
+}
+
+TEST(Pencil, PigmentIsNeverLostAndTheCanvasGrows) {
+  std::string ops;
+  for (int n = 0; n < 60; ++n) ops += (n ? "," : "") + stroke("red", 1.0, 96, 4);
+  const Document d = doc(R"("red": {"color": "#c0282d", "hardness": 0.0, "binder": 1.0})", ops);
+  Drawing dr = make_paper(d);
+  const int z_before = dr.canvas.size_z();
+  double deposited = 0;
+  for (const auto& r : apply_operations(dr, d)) {
+    deposited += r["deposited"].get<double>();
+    EXPECT_NEAR(r["deposited"].get<double>(), r["peeled"].get<double>() + r["adhered"].get<double>(), 1e-6);
+  }
+  EXPECT_GT(dr.canvas.size_z(), z_before);
+  EXPECT_NEAR(dr.canvas.total_pigment(), deposited, 1e-6 * deposited);
+  for (int j = 0; j < dr.canvas.size_y(); ++j)
+    for (int i = 0; i < dr.canvas.size_x(); ++i)
+      for (int k = 0; k < dr.canvas.size_z(); ++k) ASSERT_LE(dr.canvas.occupancy(i, j, k), 1.f + 1e-5f);
+}
+
+TEST(Pencil, StrokesOffTheSheetAreClipped) {
+  const Document d = doc(kRed, R"({"tool": "pencil", "pencil": "red", "points": [[-100, 50], [100, 50]]})");
+  Drawing dr = make_paper(d);
+  const auto r = apply_operations(dr, d);
+  EXPECT_GT(r[0]["clipped_columns"].get<int>(), 700);
+  EXPECT_GT(r[0]["footprint_columns"].get<int>(), 700);
+  EXPECT_GT(dr.canvas.total_pigment(), 0.0);
+}
+
+TEST(Pencil, SameDocumentSameVoxelsWhateverTheThreadCount) {
+  const Document d = doc(kRed, stroke("red", 0.5) + "," + stroke("red", 0.7, 100));
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return draw_document(d);
+  };
+  const Drawing one = run(1), two = run(2);
+  std::vector<float> a, b;
+  one.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) { a.insert(a.end(), {float(i), float(j), float(k), v.amount, v.k.g}); });
+  two.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) { b.insert(b.end(), {float(i), float(j), float(k), v.amount, v.k.g}); });
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+TEST(Pencil, ContinuingADrawingEqualsDrawingItInOneGo) {
+  const Document whole = doc(kRed, stroke("red", 0.5) + "," + stroke("red", 0.7, 100));
+  const Drawing once = draw_document(whole);
+  Drawing stepwise = draw_document(doc(kRed, stroke("red", 0.5)));
+  continue_drawing(stepwise, parse_document(R"({"format": "pencilvox.drawing/1", "seed": 5, "pencils": {)" +
+                                            std::string(kRed) + R"(}, "operations": [)" + stroke("red", 0.7, 100) + "]}"));
+  EXPECT_EQ(stepwise.applied_operations, 2u);
+  EXPECT_EQ(stepwise.canvas.total_pigment(), once.canvas.total_pigment());
+  EXPECT_EQ(stepwise.document, once.document);
+}
