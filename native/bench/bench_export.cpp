@@ -41,3 +41,31 @@ static void BM_ImportTable1(benchmark::State& state) {
 BENCHMARK(BM_ImportTable1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
+
+// Budget (DESIGN 8): one stroke applied and re-exported on a 1024 x 1024
+// sheet <= 150 ms. The paper file is written once; each stroke rewrites the
+// pigment file (DESIGN 7), on a sheet that already holds 40 strokes.
+static void BM_OneStrokeAndExport1024(benchmark::State& state) {
+  std::string ops;
+  for (int n = 0; n < 40; ++n)
+    ops += (n ? "," : "") + std::string(R"({"tool": "pencil", "pencil": "red", "points": [[100, )") +
+           std::to_string(100 + 20 * n) + "], [900, " + std::to_string(140 + 20 * n) + "]]}";
+  const std::string head = R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-1", "size": [1024, 1024]},
+      "pencils": {"red": {"color": "#c0282d"}}, "operations": [)";
+  Drawing d = draw_document(parse_document(head + ops + "]}"));
+  const std::string path = bench_path();
+  write_drawing_vdb(d, path + ".paper.vdb");
+  int n = 0;
+  for (auto _ : state) {
+    const int y = 120 + (n++ % 40) * 20;
+    const Document stroke = parse_document(
+        R"({"format": "pencilvox.drawing/1", "pencils": {"red": {"color": "#c0282d"}}, "operations": [{"tool": "pencil", "pencil": "red", "points": [[120, )" +
+        std::to_string(y) + "], [880, " + std::to_string(y + 30) + "]]}]}");
+    continue_drawing(d, stroke);
+    write_pigment_vdb(d, path);
+  }
+  state.counters["pigment_file_KiB"] = double(std::filesystem::file_size(path)) / 1024;
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".paper.vdb");
+}
+BENCHMARK(BM_OneStrokeAndExport1024)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -18,7 +18,7 @@ namespace pencilvox::cli {
 
 namespace {
 struct DrawOptions {
-  std::string document, output, from, report;
+  std::string document, output, from, report, pigment_output;
 };
 
 Json canvas_totals(const Canvas& c) {
@@ -37,9 +37,11 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
   sub->add_option("-o,--output", opt->output, "output .vdb file")->required();
   sub->add_option("--from", opt->from, "continue this canvas (.vdb) instead of making new paper");
   sub->add_option("--report", opt->report, "write a JSON report of what each operation did");
+  sub->add_option("--pigment-output", opt->pigment_output, "also write the pigment grids alone to this .vdb");
   return [opt, &global] {
     check_output_path(opt->output);
     if (!opt->report.empty()) check_output_path(opt->report);
+    if (!opt->pigment_output.empty()) check_output_path(opt->pigment_output);
     const Document doc = parse_document(read_text_file(opt->document));
     const auto start = std::chrono::steady_clock::now();
     Json report{{"document", opt->document}};
@@ -60,6 +62,7 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
     report["after"] = canvas_totals(drawing.canvas);
     report["seconds"] = seconds_since(start);
     write_drawing_vdb(drawing, opt->output);
+    if (!opt->pigment_output.empty()) write_pigment_vdb(drawing, opt->pigment_output);
     if (!opt->report.empty()) write_text_file(opt->report, report.dump(2) + "\n");
     if (!global.quiet)
       std::printf("%s: %zu operations applied, pigment total %.3f, %.2f s\n", opt->output.c_str(),

@@ -6,6 +6,7 @@
 #include <openvdb/tools/Dense.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <atomic>
 #include <cmath>
@@ -61,12 +62,93 @@ FloatGrid::Ptr paper_grid(const char* name, const Canvas& c, const float* data,
   return grid;
 }
 
+
+openvdb::MetaMap file_metadata(const Drawing& drawing, const char* layer) {
+  const Canvas& c = drawing.canvas;
+  openvdb::MetaMap meta;
+  meta.insertMeta("pencilvox_format", openvdb::StringMetadata(kVdbFormat));
+  meta.insertMeta("pencilvox_layer", openvdb::StringMetadata(layer));
+  meta.insertMeta("pencilvox_size_x", openvdb::Int64Metadata(c.size_x()));
+  meta.insertMeta("pencilvox_size_y", openvdb::Int64Metadata(c.size_y()));
+  meta.insertMeta("pencilvox_size_z", openvdb::Int64Metadata(c.size_z()));
+  meta.insertMeta("pencilvox_paper_depth", openvdb::Int64Metadata(c.paper_depth()));
+  meta.insertMeta("pencilvox_voxel_size_mm", openvdb::FloatMetadata(c.shape().voxel_size_mm));
+  meta.insertMeta("pencilvox_solid_threshold", openvdb::FloatMetadata(c.solid_threshold()));
+  meta.insertMeta("pencilvox_document", openvdb::StringMetadata(drawing.document.dump()));
+  meta.insertMeta("pencilvox_applied_operations",
+                  openvdb::Int64Metadata(static_cast<std::int64_t>(drawing.applied_operations)));
+  return meta;
+}
+
+/// `compress`: Blosc (or zip) on top of the active-mask compression. Pigment
+/// files rewritten after every stroke skip it: floats of pigment compress
+/// poorly and the time matters more than the bytes there.
+void write_file(const openvdb::GridPtrVec& grids, const openvdb::MetaMap& meta, const std::string& path,
+                bool compress) {
+  write_atomically(path, [&](const std::string& temporary) {
+    try {
+      openvdb::io::File file(temporary);
+      const std::uint32_t codec = openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
+                                                                              : openvdb::io::COMPRESS_ZIP;
+      file.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK | (compress ? codec : 0u));
+      file.write(grids, meta);
+      file.close();
+    } catch (const openvdb::Exception& e) {
+      throw InputError(fmt::format("{}: cannot write: {}", path, e.what()));
+    }
+  });
+}
+
+struct PigmentGrids {
+  FloatGrid::Ptr amount;
+  Vec3SGrid::Ptr k, s;
+};
+
+/// The three pigment grids, built side by side (each walk of the tiles is
+/// independent); `visit` also sees every voxel, for the density grid.
+template <class F>
+PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr& xform, F&& visit) {
+  PigmentGrids g{new_grid<FloatGrid>(kPigment, xform), new_grid<Vec3SGrid>(kPigmentK, xform),
+                 new_grid<Vec3SGrid>(kPigmentS, xform)};
+  tbb::parallel_invoke(
+      [&] {
+        auto a = g.amount->getAccessor();
+        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+          a.setValue(Coord(i, j, k), v.amount);
+          visit(i, j, k, v);
+        });
+      },
+      [&] {
+        auto ak = g.k->getAccessor();
+        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+          ak.setValue(Coord(i, j, k), openvdb::Vec3s(v.k.r, v.k.g, v.k.b));
+        });
+      },
+      [&] {
+        auto as = g.s->getAccessor();
+        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+          as.setValue(Coord(i, j, k), openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
+        });
+      });
+  return g;
+}
+
+openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
+  return openvdb::math::Transform::createLinearTransform(double(c.shape().voxel_size_mm) / 1000.0);
+}
+
 }  // namespace
+
+void write_pigment_vdb(const Drawing& drawing, const std::string& path) {
+  init_openvdb();
+  const PigmentGrids g = pigment_grids(drawing.canvas, canvas_transform(drawing.canvas), [](int, int, int, const PigmentVoxel&) {});
+  write_file({g.amount, g.k, g.s}, file_metadata(drawing, "pigment"), path, /*compress=*/false);
+}
 
 void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
   init_openvdb();
   const Canvas& c = drawing.canvas;
-  auto xform = openvdb::math::Transform::createLinearTransform(double(c.shape().voxel_size_mm) / 1000.0);
+  auto xform = canvas_transform(c);
 
   openvdb::GridPtrVec grids;
   grids.push_back(paper_grid(kPulp, c, c.pulp_data(), xform));
@@ -79,57 +161,21 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
                       for (std::size_t n = r.begin(); n < r.end(); ++n)
                         occupancy[n] = c.pulp_data()[n] + c.talc_data()[n];
                     });
-  auto pigment = new_grid<FloatGrid>(kPigment, xform);
-  auto pigment_k = new_grid<Vec3SGrid>(kPigmentK, xform);
-  auto pigment_s = new_grid<Vec3SGrid>(kPigmentS, xform);
   std::vector<std::pair<Coord, float>> pigment_above_paper;
-  {
-    auto a = pigment->getAccessor();
-    auto ak = pigment_k->getAccessor();
-    auto as = pigment_s->getAccessor();
-    c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
-      const Coord ijk(i, j, k);
-      a.setValue(ijk, v.amount);
-      ak.setValue(ijk, openvdb::Vec3s(v.k.r, v.k.g, v.k.b));
-      as.setValue(ijk, openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
-      if (k < c.paper_depth()) occupancy[c.paper_index(i, j, k)] += v.amount;
-      else pigment_above_paper.emplace_back(ijk, v.amount);
-    });
-  }
+  const PigmentGrids pigment = pigment_grids(c, xform, [&](int i, int j, int k, const PigmentVoxel& v) {
+    if (k < c.paper_depth()) occupancy[c.paper_index(i, j, k)] += v.amount;
+    else pigment_above_paper.emplace_back(Coord(i, j, k), v.amount);
+  });
   auto density = paper_grid(kDensity, c, occupancy.data(), xform);
   {
     auto a = density->getAccessor();
     for (const auto& [ijk, amount] : pigment_above_paper) a.setValue(ijk, amount);
   }
-  grids.push_back(pigment);
+  grids.push_back(pigment.amount);
   grids.push_back(density);
-  grids.push_back(pigment_k);
-  grids.push_back(pigment_s);
-
-  openvdb::MetaMap meta;
-  meta.insertMeta("pencilvox_format", openvdb::StringMetadata(kVdbFormat));
-  meta.insertMeta("pencilvox_size_x", openvdb::Int64Metadata(c.size_x()));
-  meta.insertMeta("pencilvox_size_y", openvdb::Int64Metadata(c.size_y()));
-  meta.insertMeta("pencilvox_size_z", openvdb::Int64Metadata(c.size_z()));
-  meta.insertMeta("pencilvox_paper_depth", openvdb::Int64Metadata(c.paper_depth()));
-  meta.insertMeta("pencilvox_voxel_size_mm", openvdb::FloatMetadata(c.shape().voxel_size_mm));
-  meta.insertMeta("pencilvox_solid_threshold", openvdb::FloatMetadata(c.solid_threshold()));
-  meta.insertMeta("pencilvox_document", openvdb::StringMetadata(drawing.document.dump()));
-  meta.insertMeta("pencilvox_applied_operations",
-                  openvdb::Int64Metadata(static_cast<std::int64_t>(drawing.applied_operations)));
-
-  write_atomically(path, [&](const std::string& temporary) {
-    try {
-      openvdb::io::File file(temporary);
-      file.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK |
-                          (openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
-                                                                       : openvdb::io::COMPRESS_ZIP));
-      file.write(grids, meta);
-      file.close();
-    } catch (const openvdb::Exception& e) {
-      throw InputError(fmt::format("{}: cannot write: {}", path, e.what()));
-    }
-  });
+  grids.push_back(pigment.k);
+  grids.push_back(pigment.s);
+  write_file(grids, file_metadata(drawing, "all"), path, /*compress=*/true);
 }
 
 namespace {

@@ -17,6 +17,12 @@ inline constexpr const char* kVdbFormat = "pencilvox.vdb/1";
 /// Writes every grid (compressed) and the metadata, atomically.
 void write_drawing_vdb(const Drawing& drawing, const std::string& path);
 
+/// Writes only the pigment grids (pigment, pigment_k, pigment_s) with the
+/// same metadata and `pencilvox_layer` = "pigment": a small file an
+/// interactive session rewrites after each stroke while the paper file,
+/// written once, stays (DESIGN 7).
+void write_pigment_vdb(const Drawing& drawing, const std::string& path);
+
 /// Reads a drawing back, exactly as written. Throws InputError naming the
 /// file and the problem: not a VDB file, truncated, a newer format, a missing
 /// grid, a grid of the wrong type, voxels outside the canvas or values out

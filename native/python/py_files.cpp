@@ -14,6 +14,10 @@ void bind_files(py::module_& m) {
         py::gil_scoped_release release;
         write_drawing_vdb(d, path);
       }, py::arg("canvas"), py::arg("path"), "Writes all grids and metadata to a .vdb, atomically.");
+  m.def("write_pigment_vdb", [](const Drawing& d, const std::string& path) {
+        py::gil_scoped_release release;
+        write_pigment_vdb(d, path);
+      }, py::arg("canvas"), py::arg("path"), "Writes only the pigment grids (small; rewritten after each stroke).");
   m.def("read_vdb", [](const std::string& path) {
         py::gil_scoped_release release;
         return new Drawing(read_drawing_vdb(path));
