@@ -6,6 +6,7 @@ add_executable(pencilvox
   cmd_info.cpp
   cmd_oda.cpp
   cmd_paper.cpp
+  cmd_preview.cpp
   cmd_render.cpp
   progress_bar.cpp
 )

@@ -24,6 +24,7 @@ Runner add_paper_command(CLI::App& app, GlobalOptions& global);
 Runner add_draw_command(CLI::App& app, GlobalOptions& global);
 Runner add_info_command(CLI::App& app, GlobalOptions& global);
 Runner add_oda_command(CLI::App& app, GlobalOptions& global);
+Runner add_preview_command(CLI::App& app, GlobalOptions& global);
 Runner add_render_command(CLI::App& app, GlobalOptions& global);
 
 }  // namespace pencilvox::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   add(cli::add_draw_command);
   add(cli::add_info_command);
   add(cli::add_oda_command);
+  add(cli::add_preview_command);
   add(cli::add_render_command);
 
   try {

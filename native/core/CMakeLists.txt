@@ -13,6 +13,7 @@ add_library(pencilvox_core STATIC
   optics.cpp
   paper.cpp
   pencil.cpp
+  preview.cpp
   paper_presets.cpp
   stroke_lanes.cpp
 )

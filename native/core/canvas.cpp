@@ -62,6 +62,13 @@ PigmentVoxel Canvas::pigment(int i, int j, int k) const {
           {t->s[3 * n], t->s[3 * n + 1], t->s[3 * n + 2]}};
 }
 
+Canvas::PigmentColumn Canvas::pigment_column(int i, int j) const {
+  const Tile* t = tile(i, j);
+  if (!t) return {};
+  const std::size_t n = t->index(i % kTile, j % kTile, 0);
+  return {t->amount.data() + n, t->k.data() + 3 * n, t->s.data() + 3 * n, t->size_z};
+}
+
 void Canvas::add_pigment(int i, int j, int k, const PigmentVoxel& add) {
   if (k >= size_z()) ensure_size_z(k + 1);
   Tile& t = tile_for_write(i, j);

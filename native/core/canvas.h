@@ -84,6 +84,15 @@ class Canvas {
 
   // ---- pigment (sparse tiles) ----------------------------------------------
   PigmentVoxel pigment(int i, int j, int k) const;
+  /// One column's pigment as contiguous arrays (amount[k], k[3k + c], s[3k + c]),
+  /// or all null when nothing was ever drawn there. Valid until the canvas grows.
+  struct PigmentColumn {
+    const float* amount = nullptr;
+    const float* k = nullptr;
+    const float* s = nullptr;
+    int size_z = 0;
+  };
+  PigmentColumn pigment_column(int i, int j) const;
   /// Adds to one voxel's pigment. The caller keeps occupancy <= 1.
   void add_pigment(int i, int j, int k, const PigmentVoxel& add);
   /// Replaces one voxel's pigment.

@@ -40,7 +40,8 @@ KubelkaMunk km_from_srgb(float r, float g, float b) {
     const float R = std::clamp(srgb_to_linear(c), 0.001f, 0.999f);
     return (1.f - R) * (1.f - R) / (2.f * R);
   };
-  return {{k_of(r), k_of(g), k_of(b)}, {1.f, 1.f, 1.f}};
+  return {{kSrgbScattering * k_of(r), kSrgbScattering * k_of(g), kSrgbScattering * k_of(b)},
+          {kSrgbScattering, kSrgbScattering, kSrgbScattering}};
 }
 
 bool parse_hex_color(const std::string& text, float rgb[3]) {

@@ -27,8 +27,16 @@ const NamedPigment* find_named_pigment(const std::string& name);
 
 /// sRGB (0..1, gamma encoded) to linear reflectance.
 float srgb_to_linear(float c);
-/// Inverts an sRGB colour on linear reflectance: S = 1 per channel and
-/// K = S (1 - R)^2 / (2 R), R clamped to [0.001, 0.999] so K stays finite.
+/// Scattering per unit amount given to pencils defined by an sRGB colour:
+/// only K / S follows from the colour; this sets how thick a layer must be
+/// to hide the paper. At 4 a voxel of pigment shows most of the colour, as a
+/// pencil pressed firmly does; the named pigments of Curtis et al. are
+/// watercolour films and hide far less.
+inline constexpr float kSrgbScattering = 4.f;
+
+/// Inverts an sRGB colour on linear reflectance: S = kSrgbScattering per
+/// channel and K = S (1 - R)^2 / (2 R), R clamped to [0.001, 0.999] so K
+/// stays finite.
 KubelkaMunk km_from_srgb(float r, float g, float b);
 /// Parses "#rrggbb"; false when malformed.
 bool parse_hex_color(const std::string& text, float rgb[3]);
