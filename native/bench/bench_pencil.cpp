@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Budgets (DESIGN 8): the pumpkin's pencil pass (~1100 strokes of width 8 on
+// Budgets (DESIGN 8): the pumpkin's preview (below) and its pencil pass (~1100 strokes of width 8 on
 // 2480 x 1536 x 10) <= 2 s with peak RSS <= 2 GB. Paper generation is not
 // timed here (bench_paper does that). Run alone for its own peak RSS:
 //   pencilvox_bench_pencil --benchmark_filter=Pumpkin
@@ -11,6 +11,7 @@
 #include "bench/bench_util.h"
 #include "core/document.h"
 #include "core/drawing.h"
+#include "core/preview.h"
 
 using namespace pencilvox;
 
@@ -36,5 +37,15 @@ static void BM_PumpkinPencilPass(benchmark::State& state) {
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
 }
 BENCHMARK(BM_PumpkinPencilPass)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+// Budget (DESIGN 8): native preview 800 x 600 of the pumpkin <= 0.3 s.
+static void BM_PumpkinPreview800x600(benchmark::State& state) {
+  static const Drawing d = draw_document(parse_document(read(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin.json")));
+  PreviewOptions options;
+  options.width = 800;
+  options.height = 600;
+  for (auto _ : state) benchmark::DoNotOptimize(render_preview(d.canvas, options).rgb.data());
+}
+BENCHMARK(BM_PumpkinPreview800x600)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

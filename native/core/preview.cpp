@@ -172,12 +172,15 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   // Relief shadows: the height the sun clears above each column; a column
   // whose top lies below it gets only part of the sun.
   const int reach = std::min(64, static_cast<int>(std::ceil(c.size_z() / std::max(light.tan_elevation, 1e-3f))));
+  const float tallest = *std::max_element(c.height_data(), c.height_data() + std::size_t(nx) * ny);
   std::vector<float> column_rgb(std::size_t(nx) * ny * 3);
   tbb::parallel_for(tbb::blocked_range<int>(0, ny, 4), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j < rows.end(); ++j)
       for (int i = 0; i < nx; ++i) {
         float shadow = -1.f;
+        const float own = c.height(i, j);
         for (int step = 1; step <= reach; ++step) {
+          if (own + step * light.tan_elevation > tallest) break;  // no column further on can shade it
           const int si = static_cast<int>(std::floor(i + 0.5f + light.dx * step));
           const int sj = static_cast<int>(std::floor(j + 0.5f + light.dy * step));
           if (!c.contains(si, sj)) break;
