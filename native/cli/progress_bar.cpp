@@ -14,9 +14,11 @@ ProgressBar::~ProgressBar() {
   if (drawn_) std::fputs("\n", stderr);
 }
 
-void ProgressBar::begin(const std::string& phase) {
+void ProgressBar::begin(const std::string& phase, std::size_t items) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (drawn_) std::fputs("\n", stderr);  // keep the finished phase's line
   phase_ = phase;
+  items_ = items;
   start_ = std::chrono::steady_clock::now();
   last_ = {};
   if (enabled_) draw(0.0);
@@ -43,8 +45,10 @@ void ProgressBar::draw(double fraction) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string eta = "";
   if (fraction > 0.02 && fraction < 1.0) eta = fmt::format(", {:.0f} s left", elapsed * (1.0 - fraction) / fraction);
-  std::fprintf(stderr, "\r%-10s [%s%s] %3.0f%%%s   ", phase_.c_str(), std::string(filled, '#').c_str(),
-               std::string(kWidth - filled, '.').c_str(), fraction * 100.0, eta.c_str());
+  const std::string count =
+      items_ > 0 ? fmt::format(" {} / {}", static_cast<std::size_t>(fraction * double(items_) + 0.5), items_) : "";
+  std::fprintf(stderr, "\r\033[K%-10s [%s%s] %3.0f%%%s%s", phase_.c_str(), std::string(filled, '#').c_str(),
+               std::string(kWidth - filled, '.').c_str(), fraction * 100.0, count.c_str(), eta.c_str());
   std::fflush(stderr);
   drawn_ = true;
 }

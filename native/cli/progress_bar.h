@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <mutex>
+#include <cstddef>
 #include <string>
 
 #include "core/progress.h"
@@ -17,7 +18,7 @@ class ProgressBar : public ProgressSink {
   /// Draws nothing when quiet or when stderr is not a terminal.
   explicit ProgressBar(bool quiet);
   ~ProgressBar() override;
-  void begin(const std::string& phase) override;
+  void begin(const std::string& phase, std::size_t items) override;
   bool update(double fraction) override;
   void end() override;
 
@@ -26,6 +27,7 @@ class ProgressBar : public ProgressSink {
   bool enabled_;
   std::mutex mutex_;
   std::string phase_;
+  std::size_t items_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
   bool drawn_ = false;
 };

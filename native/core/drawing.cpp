@@ -32,7 +32,7 @@ Drawing make_paper(const Document& doc, ProgressSink& progress, std::size_t max_
 std::vector<Json> apply_operations(Drawing& drawing, const Document& doc, ProgressSink& progress) {
   std::vector<Json> reports;
   if (doc.operations.empty()) return reports;
-  progress.begin("operations");
+  progress.begin("operations", doc.operations.size());
   const float tolerance = static_cast<float>(doc.paper.accessibility_tolerance);
   for (std::size_t n = 0; n < doc.operations.size(); ++n) {
     const Operation& op = doc.operations[n];

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <string>
 
 namespace pencilvox {
@@ -15,8 +16,9 @@ namespace pencilvox {
 class ProgressSink {
  public:
   virtual ~ProgressSink() = default;
-  /// A new phase starts ("paper", "operations").
-  virtual void begin(const std::string& phase) { (void)phase; }
+  /// A new phase starts ("paper", "operations"); `items` > 0 when the phase
+  /// counts items (operations), so a listener can show "12 / 1112".
+  virtual void begin(const std::string& phase, std::size_t items = 0) { (void)phase, (void)items; }
   /// fraction in [0, 1] of the current phase. Returns false to cancel.
   virtual bool update(double fraction) { (void)fraction; return true; }
   virtual void end() {}
@@ -32,7 +34,7 @@ inline ProgressSink& null_progress() {
 /// the add-on poll it from another thread.
 class PolledProgress : public ProgressSink {
  public:
-  void begin(const std::string&) override { fraction_.store(0.0); }
+  void begin(const std::string&, std::size_t) override { fraction_.store(0.0); }
   bool update(double f) override {
     fraction_.store(f);
     return !cancel_.load();
