@@ -6,6 +6,7 @@ add_library(pencilvox_core STATIC
   canvas.cpp
   composition.cpp
   document.cpp
+  eraser.cpp
   fixing.cpp
   drawing.cpp
   json_reader.cpp

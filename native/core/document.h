@@ -13,6 +13,7 @@
 
 #include "core/json_reader.h"
 #include "core/optics.h"
+#include "core/eraser.h"
 #include "core/paper_params.h"
 #include "core/pencil_stroke.h"
 #include "core/pencils.h"
@@ -28,7 +29,7 @@ struct Operation {
   std::string tool;
   std::string path;
   Json spec;
-  std::variant<PencilStroke> action;
+  std::variant<PencilStroke, EraserPats> action;
 };
 
 struct Document {

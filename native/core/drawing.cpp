@@ -49,6 +49,12 @@ std::vector<Json> apply_operations(Drawing& drawing, const Document& doc, Progre
       report["peeled"] = r.peeled;
       report["adhered"] = r.adhered;
       report["deposited"] = r.deposited;
+    } else if (const auto* eraser = std::get_if<EraserPats>(&op.action)) {
+      const EraserReport r = apply_eraser(drawing.canvas, *eraser, tolerance);
+      report["pats"] = r.pats;
+      report["footprint_columns"] = r.footprint_columns;
+      report["touched_columns"] = r.touched_columns;
+      report["removed"] = r.removed;
     } else {
       throw InputError(fmt::format("{}.tool: the '{}' tool is not available in this version of Pencilvox", op.path,
                                    op.tool));
