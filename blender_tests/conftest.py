@@ -79,6 +79,45 @@ def standin(tmp_path_factory):
     return Canvas(out, "stand-in", "blender_tests/standin_canvas.py seed 3")
 
 
+RED = "#c0282d"
+# The red patch: strokes cover x 24..104, y 34..62 of a 128 x 96 sheet; the
+# tests read the inner part (PATCH) and paper well away from it (PAPER).
+PATCH = (36, 92, 40, 56)          # x0, x1, y0, y1 (voxels)
+PAPER = ((8, 120, 72, 90), (8, 120, 6, 24))
+
+
+def red_patch_document():
+    ops = [{"tool": "pencil", "pencil": "red", "width": 8, "pressure": 0.9,
+            "points": [[24, y], [104, y]]} for y in range(36, 62, 3)]
+    return {"format": "pencilvox.drawing/1", "seed": 5,
+            "paper": {"preset": "small", "size": [128, 96]},
+            "pencils": {"red": {"color": RED, "hardness": 0.2}},
+            "operations": ops}
+
+
+@pytest.fixture(scope="session")
+def red_patch(request, tmp_path_factory):
+    """A 128 x 96 sheet with a patch of red pencil (#c0282d): drawn by the solver
+    with --cli, else the stand-in with the same K / S over the patch."""
+    import json
+    cli = request.config.getoption("--pencilvox-cli")
+    tmp = tmp_path_factory.mktemp("red")
+    out = str(tmp / "red.vdb")
+    if cli:
+        doc = str(tmp / "red.json")
+        with open(doc, "w") as f:
+            json.dump(red_patch_document(), f)
+        cmd = [cli, "-q", "draw", doc, "-o", out]
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if proc.returncode != 0 or not os.path.isfile(out):
+            pytest.fail("%s failed (%d):\n%s" % (" ".join(cmd), proc.returncode, proc.stdout))
+        return Canvas(out, "cli", " ".join(cmd))
+    k, s = standin_canvas.km_from_srgb(RED)
+    standin_canvas.write_canvas(out, size=(128, 96), seed=5, pigment_k=k, pigment_s=s,
+                                band=(24, 104, 34, 62))
+    return Canvas(out, "stand-in", "stand-in with a %s patch" % RED)
+
+
 @pytest.fixture(autouse=True)
 def fresh_blender():
     """Every test starts from an empty factory scene."""

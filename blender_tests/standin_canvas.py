@@ -91,16 +91,32 @@ def _talc(talc, pulp, rng, count, depth):
     np.clip(talc, 0.0, 1.0, out=talc)
 
 
+def km_from_srgb(hex_color, scattering=1.0):
+    """(K, S) per unit amount of an sRGB pencil color, as the solver's ``color`` pencils:
+    K / S = (1 - R)^2 / (2 R) on linear reflectance."""
+    rgb = [int(hex_color.lstrip("#")[i:i + 2], 16) / 255.0 for i in (0, 2, 4)]
+    lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in rgb]
+    lin = [min(max(c, 0.001), 0.999) for c in lin]
+    return (tuple(scattering * (1 - r) ** 2 / (2 * r) for r in lin), (scattering,) * 3)
+
+
 def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3,
-                pigment=True):
-    """Return (grids dict of numpy arrays, metadata dict) for a stand-in canvas."""
+                pigment=True, pigment_k=QUINACRIDONE_ROSE_K, pigment_s=QUINACRIDONE_ROSE_S,
+                band=None, solid_threshold=0.5):
+    """Return (grids dict of numpy arrays, metadata dict) for a stand-in canvas.
+
+    ``band``: (x0, x1, y0, y1) voxel bounds of the pigment patch (default: a
+    band across the sheet at a third of its height).
+    """
     nx, ny = size
     nz = depth + headroom
     rng = np.random.default_rng(seed)
     pulp = np.zeros((nx, ny, nz), np.float32)
     talc = np.zeros((nx, ny, nz), np.float32)
     area = nx * ny
-    _fibers(pulp, rng, count=max(1, int(area * depth / 500)), depth=depth)
+    # Dense enough that light does not shine through (like the solver: ~0.85
+    # occupancy inside, ~0.5 in the top layer).
+    _fibers(pulp, rng, count=max(1, int(area * depth / 200)), depth=depth)
     _talc(talc, pulp, rng, count=max(1, int(area / 60)), depth=depth)
     pulp[:, :, depth:] = 0.0  # the paper occupies 0 <= k < depth
     talc[:, :, depth:] = 0.0
@@ -110,13 +126,14 @@ def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3
         solid = (pulp + talc) >= 0.5
         kk = np.arange(nz)[None, None, :]
         top = np.where(solid.any(axis=2), nz - 1 - np.argmax(solid[:, :, ::-1], axis=2), -1)
+        x0, x1, y0, y1 = band or (nx // 8, nx - nx // 8, ny // 3, ny // 3 + max(ny // 6, 1))
         band = np.zeros((nx, ny), bool)
-        band[nx // 8: nx - nx // 8, ny // 3: ny // 3 + max(ny // 6, 1)] = True
+        band[x0:x1, y0:y1] = True
         layer = (kk >= top[..., None] + 0) & (kk <= top[..., None] + 1) & band[..., None]
         free = np.clip(1.0 - pulp - talc, 0.0, 1.0)
         amount = np.where(layer, free * rng.uniform(0.5, 1.0, free.shape), 0).astype(np.float32)
-    pk = amount[..., None] * np.array(QUINACRIDONE_ROSE_K, np.float32)
-    ps = amount[..., None] * np.array(QUINACRIDONE_ROSE_S, np.float32)
+    pk = amount[..., None] * np.array(pigment_k, np.float32)
+    ps = amount[..., None] * np.array(pigment_s, np.float32)
     density = np.clip(pulp + talc + amount, 0.0, 1.0)
     document = {
         "format": "pencilvox.drawing/1",
@@ -133,7 +150,7 @@ def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3
         "pencilvox_size_z": int(nz),
         "pencilvox_paper_depth": int(depth),
         "pencilvox_voxel_size_mm": float(voxel_size_mm),
-        "pencilvox_solid_threshold": 0.5,
+        "pencilvox_solid_threshold": float(solid_threshold),
         "pencilvox_document": json.dumps(document),
         "pencilvox_applied_operations": 0,
     }

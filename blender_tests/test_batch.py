@@ -32,6 +32,38 @@ def test_batch_render_from_source_tree(blender_binary, canvas, tmp_path):
     bpy.data.images.remove(img)
 
 
+def _pixels(path):
+    import bpy
+    import numpy as np
+    img = bpy.data.images.load(path, check_existing=False)
+    try:
+        px = np.empty(img.size[0] * img.size[1] * 4, np.float32)
+        img.pixels.foreach_get(px)
+        return px.reshape(img.size[1], img.size[0], 4)[..., :3], tuple(img.size)
+    finally:
+        bpy.data.images.remove(img)
+
+
+def test_batch_render_reconstruction_filter(blender_binary, canvas, tmp_path):
+    """--smooth S blurs the linear image by S voxels (core/postfilter.py); 0 is off."""
+    logs, images = {}, {}
+    for smooth in ("0", "4"):
+        out = str(tmp_path / ("smooth%s.png" % smooth))
+        p = _run(blender_binary, "--vdb", canvas.path, "-o", out, "--samples", "2",
+                 "--resolution", "64", "--volume-bounces", "2", "--smooth", smooth)
+        assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+        logs[smooth] = p.stdout
+        images[smooth], size = _pixels(out)
+        assert size == (64, 48)
+    # 64 px for 256 voxels: 4 voxels = 1 px.
+    assert "reconstruction filter: Gaussian of 4.00 voxel = 1.00 px" in logs["4"]
+    assert "reconstruction filter" not in logs["0"]
+    assert not [f for f in os.listdir(tmp_path) if ".tmp-" in f]
+    a, b = images["0"], images["4"]
+    assert abs(a.mean() - b.mean()) < 0.03          # same exposure and view transform
+    assert b.std() < 0.8 * a.std()                   # less noise
+
+
 @pytest.mark.parametrize("args, message", [
     (["--vdb", "/nonexistent/paper.vdb", "-o", "{tmp}/x.png"], "no such file"),
     (["--vdb", "{vdb}"], "required: -o/--output"),
@@ -39,6 +71,7 @@ def test_batch_render_from_source_tree(blender_binary, canvas, tmp_path):
     (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--preset", "desk"], "invalid choice"),
     (["--vdb", "{vdb}", "-o", "{tmp}/x.bmp"], "--output must end"),
     (["--vdb", "{junk}", "-o", "{tmp}/x.png"], "cannot read"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--smooth", "-1"], "--smooth must be"),
 ])
 def test_batch_render_errors(blender_binary, canvas, tmp_path, args, message):
     junk = tmp_path / "junk.vdb"

@@ -14,13 +14,16 @@ Why the thresholds hold:
   N = 160 x 120 pixels is ~noise_var / sqrt(N): 0.0093 / 139 = 6.7e-5 at 8
   samples, ~3.4e-5 at 16; three of those give a spurious texture std of
   0.014 (8 samples) / 0.010 (16 samples).
-  - scan (45 deg sun, 16 samples): texture std > 0.012.  Measured: solver
-    paper (small, seed 3) 0.017-0.020, stand-in 0.083, uniform slab 0.000.
-  - raking (10 deg sun, 8 samples): texture std > 0.025 and more than the
-    scan's: grazing light shows the relief.  Measured: solver paper 0.036.
+  - scan (45 deg sun, 16 samples): texture std > 0.02.  Measured: solver
+    paper (small, seed 3) 0.042, stand-in 0.10, uniform slab 0.000.  (With
+    the old linear paper density, before the transfer function of
+    core/transfer.py: 0.017-0.020.)
+  - raking (10 deg sun, 8 samples): texture std > 0.06 and more than the
+    scan's: grazing light shows the relief.  Measured: solver paper 0.098,
+    stand-in 0.22 (old linear density: 0.036, the "near-white and flat" look).
 * "Near white": the mean sRGB value of paper lies in 0.55-0.95 (measured
-  0.78-0.85 at 16 volume bounces; a black or culled volume gives the dim
-  world, ~0.15, a blown-out one 1.0).
+  0.91 scan, 0.82 raking at 16 volume bounces; a black or culled volume
+  gives the dim world, ~0.15, a blown-out one 1.0).
 """
 
 import bpy
@@ -121,12 +124,12 @@ def test_scan_shows_paper_texture(texture, canvas):
     assert t["camera_location"][:2] == pytest.approx(
         (info.size_x * info.voxel_size_m / 2, info.size_y * info.voxel_size_m / 2))
     assert 0.55 < t["mean"] < 0.95, t["mean"]
-    assert t["tex"] > 0.012, t
+    assert t["tex"] > 0.02, t
 
 
 def test_raking_light_shows_more_relief(texture):
     assert 0.55 < texture["raking"]["mean"] < 0.95
-    assert texture["raking"]["tex"] > 0.025, texture["raking"]["tex"]
+    assert texture["raking"]["tex"] > 0.06, texture["raking"]["tex"]
     assert texture["raking"]["tex"] > texture["scan"]["tex"]
 
 
@@ -174,3 +177,71 @@ def test_cycles_mesh_offset_bug_is_why_we_rename(standin, tmp_path):
                              volume_bounces=2)
     lum = luminance(load_image_rgb(render_to(str(tmp_path / "bad.png"))))
     assert lum.mean() < 0.2 and lum.std() < 0.01, (lum.mean(), lum.std())
+
+
+def _srgb(c):
+    return [12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055 for v in c]
+
+
+def _region(rgb, box):
+    """Mean sRGB of voxel box (x0, x1, y0, y1) in a 1 px per voxel scan (row 0 = y 0)."""
+    x0, x1, y0, y1 = box
+    return rgb[y0:y1, x0:x1].reshape(-1, 3).mean(axis=0)
+
+
+def _hsv(c):
+    import colorsys
+    return colorsys.rgb_to_hsv(*[float(v) for v in c])
+
+
+@pytest.fixture(scope="module")
+def red_scan(red_patch, tmp_path_factory):
+    """The red patch sheet (128 x 96) scanned at 1 px per voxel, 8 samples, white paper."""
+    path = str(tmp_path_factory.mktemp("redscan") / "red.png")
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    _, info, rgb = _scan(path, red_patch.path, res=(128, 96), samples=8)
+    assert (info.size_x, info.size_y) == (128, 96)
+    return rgb
+
+
+def test_red_pencil_renders_red(red_scan, red_patch):
+    """Mean hue of the patch is red and its saturation well above the paper's.
+
+    Measured (solver, S = 1 pencils): patch ~ (0.99, 0.5, 0.55) sRGB, hue ~355
+    degrees, saturation ~0.45; paper saturation < 0.03.
+    """
+    from conftest import PAPER, PATCH
+    patch = _region(red_scan, PATCH)
+    paper = np.mean([_region(red_scan, b) for b in PAPER], axis=0)
+    h, s, v = _hsv(patch)
+    ph, ps, pv = _hsv(paper)
+    print("%s red patch: sRGB %s hue %.0f sat %.2f; paper %s sat %.2f"
+          % (red_patch.source, np.round(patch, 3), h * 360, s, np.round(paper, 3), ps))
+    assert h * 360 >= 330 or h * 360 <= 20, h * 360
+    assert s > ps + 0.2, (s, ps)
+    assert patch[0] > patch[1] + 0.2 and patch[0] > patch[2] + 0.2
+    assert v > 0.5          # a colour, not a dark smudge
+
+
+@pytest.mark.parametrize("paper", ["white", "brown"])
+def test_paper_renders_near_its_preset_color(red_patch, tmp_path, paper):
+    """Bare paper (scan) within 0.1 per sRGB channel of its preset color.
+
+    The renders are a little darker / less tinted than the presets (an R_inf
+    of a thick stack): 16 volume bounces do not converge the multiple
+    scattering.  Measured: white ~ (0.90, 0.90, 0.90) for (0.96, 0.96, 0.95),
+    brown ~ (0.74, 0.62, 0.47) for (0.70, 0.58, 0.45).
+    """
+    from conftest import PAPER
+    from pencilvox import scene_setup, volumes
+    from pencilvox.core import transfer
+    ob, info = volumes.import_canvas(red_patch.path, paper=paper)
+    scene_setup.apply_preset(bpy.context.scene, ob, preset="scan", samples=8,
+                             resolution=(128, 96))
+    rgb = load_image_rgb(render_to(str(tmp_path / ("%s.png" % paper))))
+    got = np.mean([_region(rgb, b) for b in PAPER], axis=0)
+    want = np.array(_srgb(transfer.paper_preset(paper)))
+    print("%s paper: rendered %s, preset %s" % (paper, np.round(got, 3), np.round(want, 3)))
+    assert np.all(np.abs(got - want) < 0.1), (got, want)
+    if paper == "brown":
+        assert got[0] > got[1] > got[2]

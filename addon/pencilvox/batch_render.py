@@ -51,9 +51,13 @@ def make_parser():
                    help="Cycles volume bounces (default 16; more = whiter paper, slower)")
     p.add_argument("--paper", default="white", help="paper color: white, brown, washi")
     p.add_argument("--paper-density", type=float, default=None,
-                   help="optical depth of a fully occupied voxel (default 2)")
+                   help="scattering optical depth of one solid paper voxel "
+                        "(default: core/transfer.py SOLID_DENSITY)")
     p.add_argument("--pigment-strength", type=float, default=1.0,
                    help="multiplier on pigment K and S (default 1)")
+    p.add_argument("--smooth", type=float, default=None,
+                   help="reconstruction filter: Gaussian std in voxels applied to the "
+                        "linear image (default 0.5, see core/postfilter.py; 0 = off)")
     p.add_argument("--save-blend", default=None, help="also save the set-up scene here")
     return p
 
@@ -76,6 +80,8 @@ def parse_args(args):
         raise UsageError("--sun-elevation must be in (0, 90] degrees")
     if a.paper_density is not None and not (a.paper_density >= 0.0):
         raise UsageError("--paper-density must be >= 0")
+    if a.smooth is not None and not (0.0 <= a.smooth <= 100.0):
+        raise UsageError("--smooth must be in [0, 100] voxels")
     return a
 
 
@@ -93,7 +99,7 @@ def log(msg):
 def run(a):
     import bpy
     from pencilvox import scene_setup, volumes
-    from pencilvox.core import framing, optics
+    from pencilvox.core import framing, postfilter, transfer
     from pencilvox.core.canvas_info import CanvasFileError
 
     vdb = os.path.abspath(a.vdb)
@@ -103,7 +109,7 @@ def run(a):
     if not os.path.isdir(os.path.dirname(out)):
         raise UsageError("output folder does not exist: %s" % os.path.dirname(out))
     try:
-        optics.paper_preset(a.paper)
+        transfer.paper_preset(a.paper)
         res_w, res_h = framing.parse_resolution(a.resolution) if a.resolution else (None, None)
     except ValueError as exc:
         raise UsageError(str(exc))
@@ -134,16 +140,19 @@ def run(a):
                              resolution=resolution, sun_elevation_deg=a.sun_elevation, **kw)
     ext = os.path.splitext(out)[1].lower()
     r = scene.render
-    r.image_settings.file_format = FORMATS[ext]
-    if FORMATS[ext] == "OPEN_EXR":
-        r.image_settings.color_depth = "16"
-        r.image_settings.color_mode = "RGBA"
-    else:
-        r.image_settings.color_mode = "RGB"
+    _set_format(r.image_settings, FORMATS[ext])
     r.use_file_extension = False
-    tmp = os.path.join(os.path.dirname(out), ".%s.tmp-%d%s" % (
-        os.path.splitext(os.path.basename(out))[0], os.getpid(), ext))
-    r.filepath = tmp
+    stem = os.path.join(os.path.dirname(out), ".%s.tmp-%d" % (
+        os.path.splitext(os.path.basename(out))[0], os.getpid()))
+    tmp = stem + ext
+    smooth = postfilter.SMOOTH_VOXELS if a.smooth is None else a.smooth
+    sigma = postfilter.sigma_pixels(smooth, info.size_x, info.size_y, *resolution)
+    # With a filter, Cycles writes a linear float EXR that is filtered and then
+    # saved through the scene's view transform and format.
+    raw = stem + ".raw.exr" if sigma > 0 else tmp
+    if sigma > 0:
+        _set_format(r.image_settings, "OPEN_EXR", depth="32")
+    r.filepath = raw
     if a.save_blend:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(a.save_blend), check_existing=False)
         log("saved scene %s" % os.path.abspath(a.save_blend))
@@ -152,18 +161,61 @@ def run(a):
            r.threads))
     t1 = time.time()
     try:
-        result = bpy.ops.render.render(write_still=True)
-    except RuntimeError as exc:
+        try:
+            result = bpy.ops.render.render(write_still=True)
+        except RuntimeError as exc:
+            raise RuntimeError("render failed: %s" % str(exc).strip())
+        dt = time.time() - t1
+        if "FINISHED" not in result or not os.path.isfile(raw):
+            raise RuntimeError("render failed: Blender wrote no image (%s)" % ", ".join(result))
+        if sigma > 0:
+            log("reconstruction filter: Gaussian of %.2f voxel = %.2f px" % (smooth, sigma))
+            _filter_and_save(scene, raw, tmp, sigma, FORMATS[ext])
+        os.replace(tmp, out)
+    finally:
         _remove(tmp)
-        raise RuntimeError("render failed: %s" % str(exc).strip())
-    dt = time.time() - t1
-    if "FINISHED" not in result or not os.path.isfile(tmp):
-        _remove(tmp)
-        raise RuntimeError("render failed: Blender wrote no image (%s)" % ", ".join(result))
-    os.replace(tmp, out)
+        if raw != tmp:
+            _remove(raw)
     log("render time %.2f s (total %.2f s)" % (dt, time.time() - t0))
     log("wrote %s" % out)
     return 0
+
+
+def _set_format(settings, fmt, depth=None):
+    settings.file_format = fmt
+    if fmt == "OPEN_EXR":
+        settings.color_depth = depth or "16"
+        settings.color_mode = "RGBA"
+    else:
+        settings.color_mode = "RGB"
+        if fmt in ("PNG", "TIFF"):
+            settings.color_depth = "8"
+
+
+def _filter_and_save(scene, raw, dst, sigma, fmt):
+    """Blur the linear EXR ``raw`` (core/postfilter.py) and save it like a render."""
+    import bpy
+    import numpy as np
+    from pencilvox.core import postfilter
+
+    src = bpy.data.images.load(raw, check_existing=False)
+    img = None
+    try:
+        w, h = src.size
+        px = np.empty(w * h * 4, np.float32)
+        src.pixels.foreach_get(px)
+        px = postfilter.blur(px.reshape(h, w, 4), sigma)
+        img = bpy.data.images.new("pencilvox-filtered", w, h, alpha=True, float_buffer=True)
+        img.colorspace_settings.name = src.colorspace_settings.name
+        img.pixels.foreach_set(px.ravel())
+        _set_format(scene.render.image_settings, fmt)
+        img.save_render(dst, scene=scene)
+    finally:
+        bpy.data.images.remove(src)
+        if img is not None:
+            bpy.data.images.remove(img)
+    if not os.path.isfile(dst):
+        raise RuntimeError("could not save the filtered image %s" % dst)
 
 
 def _remove(path):

@@ -4,13 +4,9 @@ import math
 
 import bpy
 
-from .core import framing, optics
+from .core import framing, transfer
 
-PAPER_ITEMS = [
-    ("white", "White drawing paper", "Near-white, slightly warm"),
-    ("brown", "Brown paper", "Kraft paper"),
-    ("washi", "Washi", "Unbleached Japanese paper"),
-]
+PAPER_ITEMS = [(key,) + transfer.PAPER_LABELS[key] for key in transfer.PAPER_PRESETS]
 PRESET_ITEMS = [
     ("scan", "Scan", "Top-down orthographic camera, scanner-like light (45 degrees)"),
     ("raking", "Raking light", "Top-down orthographic camera, grazing sun (10 degrees) shows the relief"),
@@ -18,11 +14,12 @@ PRESET_ITEMS = [
 
 
 class PencilvoxSettings(bpy.types.PropertyGroup):
-    paper: bpy.props.EnumProperty(name="Paper", items=PAPER_ITEMS, default=optics.DEFAULT_PAPER,
+    paper: bpy.props.EnumProperty(name="Paper", items=PAPER_ITEMS, default=transfer.DEFAULT_PAPER,
                                   description="Paper color of newly imported canvases")
     paper_density: bpy.props.FloatProperty(
-        name="Paper density", min=0.0, soft_max=20.0, default=optics.PAPER_DENSITY_SCALE,
-        description="Optical depth of one fully occupied paper voxel")
+        name="Paper density", min=0.0, soft_max=50.0, default=transfer.SOLID_DENSITY,
+        description="Scattering optical depth of one solid paper voxel "
+                    "(Solid Density of the Pencilvox Paper node group)")
     pigment_strength: bpy.props.FloatProperty(
         name="Pigment strength", min=0.0, soft_max=10.0, default=1.0,
         description="Multiplier on the Kubelka-Munk K and S of the pigment")

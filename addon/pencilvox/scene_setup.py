@@ -4,7 +4,9 @@
 Both use the scan camera: orthographic, top-down, centred on the sheet at
 (W vs / 2, H vs / 2), ortho_scale = W vs, image in the sheet's aspect ratio.
 "scan" lights the sheet like a flatbed scanner lamp (sun at 45 degrees);
-"raking" uses a grazing sun (10 degrees) that shows the relief.  The world is
+"raking" uses a grazing sun (10 degrees) that shows the relief, at 0.7 of the
+scan's irradiance so the sunlit flanks of fibers do not clip
+(framing.PRESET_IRRADIANCE).  The world is
 dim: the sheet is lit by the sun, and thin spots of the paper let the dark
 background through.  Cycles on the CPU, no denoiser (Debian's Blender has no
 OpenImageDenoise), volume and transparent bounces >= 2 (paper white, not grey).
@@ -25,9 +27,11 @@ WORLD_NAME = "Pencilvox World"
 SHEET_IRRADIANCE = math.pi
 WORLD_COLOR = (0.02, 0.02, 0.02)
 # Multiple scattering in the paper needs many volume bounces: measured mean
-# sRGB of the stand-in sheet (scan, 45 deg sun) for 2/4/8/16/32/64 bounces:
-# 0.59 / 0.66 / 0.73 / 0.78 / 0.82 / 0.83, render time roughly doubling from
-# 4 to 32.  16 is the default trade-off; batch_render has --volume-bounces.
+# sRGB of solver paper (small, seed 3; scan, 45 deg sun, core/transfer.py's
+# material) for 2/4/8/16/32/64 bounces: 0.70 / 0.79 / 0.87 / 0.93 / 0.95 /
+# 0.96.  Most paths leave the dense surface within a few bounces, so the
+# render time grows slowly with the limit (the volume step costs more, see
+# core/transfer.py).  16 is the default; batch_render has --volume-bounces.
 VOLUME_BOUNCES = 16
 
 
@@ -136,7 +140,8 @@ def apply_preset(scene, canvas_ob, preset="scan", samples=16, resolution=None,
     elevation = framing.preset_sun_elevation(preset) if sun_elevation_deg is None \
         else float(sun_elevation_deg)
     setup_camera(scene, info)
-    setup_sun(scene, elevation, sun_azimuth_deg)
+    setup_sun(scene, elevation, sun_azimuth_deg,
+              irradiance=SHEET_IRRADIANCE * framing.preset_irradiance(preset))
     setup_world(scene)
     setup_cycles(scene, samples=samples, resolution=resolution, info=info,
                  volume_bounces=volume_bounces)

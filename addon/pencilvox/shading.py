@@ -1,47 +1,253 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The Cycles volume material of a Pencilvox canvas (DESIGN 6).
 
-paper   = Volume Scatter (white, albedo 1) with sigma_s = paper_density *
-          (pulp + talc) / vs, plus a weak Volume Absorption that tints it to
-          the paper color (core.optics.paper_absorption_ratio);
-pigment = Volume Absorption with sigma_a = k_scale * pigment_k / vs and
-          Volume Scatter with sigma_s = s_scale * pigment_s / vs, each RGB
-          vector split per voxel into Density = max(v) and Color = v / max(v)
-          (scatter) or 1 - v / max(v) (absorption).
-All scales are optical depths per voxel; see core/optics.py for the choice.
-Every grid is read through an Attribute node: a volume whose shader references
-no grid is culled by Cycles.  The tunable values are Value nodes named
-``pv_*`` so a script or the UI can change them without rebuilding.
+The material is two node groups an artist can open (Tab on the group node):
+
+* "Pencilvox Paper": the paper color transfer function of core/transfer.py.
+  Occupancy (pulp + talc) -> Map Range SMOOTHSTEP from threshold + start to
+  threshold + start + width -> optical depth per voxel
+  tau = Solid Density * ramp + Loose Density * occupancy -> Volume Scatter
+  (white, albedo 1) with sigma_s = tau / vs, plus a Volume Absorption with
+  sigma_a = ratio_rgb * sigma_s that tints it to the Paper Color
+  (ratio = 3/8 K/S of the color, Kubelka-Munk; core/optics.paper_absorption_ratio).
+* "Pencilvox Pigment": Volume Absorption sigma_a = K Scale * Strength * K / vs
+  and Volume Scatter sigma_s = S Scale * Strength * S / vs, from the pigment_k
+  and pigment_s grids; each RGB vector v is fed as Density = max(v) and Color
+  = v / max(v) (scatter) or 1 - v / max(v) (absorption), because Cycles gives
+  sigma_s = Density * Color and sigma_a = Density * (1 - Color).
+
+The material itself holds the Attribute nodes (every grid is read through one:
+a volume whose shader references no grid is culled by Cycles), a Value node
+``pv_inv_voxel_size`` (1 / voxel size in metres, fed to both groups) and the
+two group nodes ``pv_paper`` and ``pv_pigment``, whose inputs carry this
+canvas's settings (paper color, solid threshold from the file, ...).  The
+groups are shared by every canvas of the .blend and rebuilt when their
+``pencilvox_group_version`` is older than transfer.GROUP_VERSION.
 """
 import bpy
 
-from .core import optics
+from .core import optics, transfer
 
 NODE_PREFIX = "pv_"
+PAPER_NODE = NODE_PREFIX + "paper"
+PIGMENT_NODE = NODE_PREFIX + "pigment"
+
+_SOCKET_TYPES = {"float": "NodeSocketFloat", "color": "NodeSocketColor",
+                 "vector": "NodeSocketVector", "shader": "NodeSocketShader"}
 
 
-def _value(nodes, name, label, value, loc):
-    n = nodes.new("ShaderNodeValue")
-    n.name = NODE_PREFIX + name
-    n.label = label
-    n.outputs[0].default_value = value
-    n.location = loc
-    return n
+# ---------------------------------------------------------------- node helpers
+
+def _link_or_set(links, src, sock):
+    if src is None:
+        return
+    if isinstance(src, (int, float)):
+        sock.default_value = float(src)
+    elif isinstance(src, tuple):
+        sock.default_value = src
+    else:
+        links.new(src, sock)
 
 
-def _math(nodes, op, loc, a=None, b=None, links=None):
+def _math(nodes, links, op, loc, a=None, b=None, label=None):
     n = nodes.new("ShaderNodeMath")
     n.operation = op
     n.location = loc
-    for i, src in enumerate((a, b)):
-        if src is None:
-            continue
-        if isinstance(src, (int, float)):
-            n.inputs[i].default_value = float(src)
-        else:
-            links.new(src, n.inputs[i])
-    return n
+    if label:
+        n.label = label
+    _link_or_set(links, a, n.inputs[0])
+    _link_or_set(links, b, n.inputs[1])
+    return n.outputs[0]
 
+
+def _vmath(nodes, links, op, loc, a=None, b=None, scale=None, label=None):
+    n = nodes.new("ShaderNodeVectorMath")
+    n.operation = op
+    n.location = loc
+    if label:
+        n.label = label
+    _link_or_set(links, a, n.inputs[0])
+    _link_or_set(links, b, n.inputs[1])
+    if scale is not None:
+        _link_or_set(links, scale, n.inputs["Scale"])
+    return n.outputs[0]
+
+
+def _vector_max(nodes, links, vec, loc):
+    x, y = loc
+    sep = nodes.new("ShaderNodeSeparateXYZ")
+    sep.location = (x, y)
+    links.new(vec, sep.inputs[0])
+    m = _math(nodes, links, 'MAXIMUM', (x + 160, y), sep.outputs[0], sep.outputs[1])
+    return _math(nodes, links, 'MAXIMUM', (x + 320, y), m, sep.outputs[2], label="max(v)")
+
+
+def _split(nodes, links, vec, absorption, loc):
+    """(Density, Color) sockets of a Cycles volume node yielding the coefficient vector vec."""
+    x, y = loc
+    mx = _vector_max(nodes, links, vec, (x, y))
+    inv = _math(nodes, links, 'DIVIDE', (x + 480, y), 1.0, mx)      # 1 / 0 -> 0 in Cycles
+    color = _vmath(nodes, links, 'SCALE', (x + 640, y), vec, scale=inv, label="v / max(v)")
+    if absorption:
+        color = _vmath(nodes, links, 'SUBTRACT', (x + 800, y), (1.0, 1.0, 1.0), color,
+                       label="1 - v / max(v)")
+    return mx, color
+
+
+def _interface(ng, specs, outputs):
+    coll = ng.outputs if outputs else ng.inputs
+    for s in specs:
+        sock = coll.new(_SOCKET_TYPES[s.kind], s.name)
+        if s.default is not None:
+            sock.default_value = s.default
+        if s.min is not None and hasattr(sock, "min_value"):
+            sock.min_value = s.min
+        if s.max is not None and hasattr(sock, "max_value"):
+            sock.max_value = s.max
+        if s.description and hasattr(sock, "description"):
+            sock.description = s.description
+
+
+def _new_group(name, inputs, outputs):
+    ng = bpy.data.node_groups.get(name)
+    if ng is not None and ng.bl_idname != "ShaderNodeTree":
+        ng = None
+    if ng is None:
+        ng = bpy.data.node_groups.new(name, "ShaderNodeTree")
+    ng.nodes.clear()
+    ng.inputs.clear()
+    ng.outputs.clear()
+    _interface(ng, inputs, False)
+    _interface(ng, outputs, True)
+    ng["pencilvox_group_version"] = transfer.GROUP_VERSION
+    return ng
+
+
+def _group_is_current(ng, inputs, outputs):
+    return (ng is not None and ng.bl_idname == "ShaderNodeTree"
+            and ng.get("pencilvox_group_version") == transfer.GROUP_VERSION
+            and [s.name for s in ng.inputs] == transfer.input_names(inputs)
+            and [s.name for s in ng.outputs] == transfer.input_names(outputs))
+
+
+# ---------------------------------------------------------------- the groups
+
+def _build_paper_group():
+    ng = _new_group(transfer.PAPER_GROUP, transfer.PAPER_INPUTS, transfer.PAPER_OUTPUTS)
+    nodes, links = ng.nodes, ng.links
+    gi = nodes.new("NodeGroupInput")
+    gi.location = (-900, 0)
+    go = nodes.new("NodeGroupOutput")
+    go.location = (1100, 0)
+    i = gi.outputs
+
+    # The ramp: from threshold + start to threshold + start + width.
+    lo = _math(nodes, links, 'ADD', (-650, 250), i["Solid Threshold"], i["Ramp Start"],
+               label="ramp from")
+    hi = _math(nodes, links, 'ADD', (-650, 100), lo, i["Ramp Width"], label="ramp to")
+    ramp = nodes.new("ShaderNodeMapRange")
+    ramp.name = "Solid Ramp"
+    ramp.label = "Solid ramp (smoothstep)"
+    ramp.data_type = 'FLOAT'
+    ramp.interpolation_type = 'SMOOTHSTEP'
+    ramp.clamp = True
+    ramp.location = (-450, 200)
+    links.new(i["Occupancy"], ramp.inputs["Value"])
+    links.new(lo, ramp.inputs["From Min"])
+    links.new(hi, ramp.inputs["From Max"])
+    ramp.inputs["To Min"].default_value = 0.0
+    ramp.inputs["To Max"].default_value = 1.0
+    solid = _math(nodes, links, 'MULTIPLY', (-250, 200), ramp.outputs["Result"],
+                  i["Solid Density"], label="solid part")
+    loose = _math(nodes, links, 'MULTIPLY', (-250, 0), i["Occupancy"], i["Loose Density"],
+                  label="loose part")
+    tau = _math(nodes, links, 'ADD', (-80, 100), solid, loose, label="optical depth / voxel")
+    sigma_s = _math(nodes, links, 'MULTIPLY', (100, 100), tau, i["Inverse Voxel Size"],
+                    label="sigma_s (1/m)")
+
+    scatter = nodes.new("ShaderNodeVolumeScatter")
+    scatter.name = "Paper Scatter"
+    scatter.location = (600, 200)
+    scatter.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    links.new(sigma_s, scatter.inputs["Density"])
+    links.new(i["Anisotropy"], scatter.inputs["Anisotropy"])
+
+    # Tint: sigma_a = ratio * sigma_s, ratio = 3/8 (1 - c)^2 / (2 c) per channel.
+    c = i["Paper Color"]
+    one_minus = _vmath(nodes, links, 'SUBTRACT', (-650, -250), (1.0, 1.0, 1.0), c, label="1 - c")
+    sq = _vmath(nodes, links, 'MULTIPLY', (-480, -250), one_minus, one_minus, label="(1 - c)^2")
+    cmin = _vmath(nodes, links, 'MAXIMUM', (-480, -400), c, (1e-4, 1e-4, 1e-4), label="max(c, 1e-4)")
+    ks = _vmath(nodes, links, 'DIVIDE', (-310, -300), sq, cmin)
+    ratio = _vmath(nodes, links, 'SCALE', (-150, -300), ks, scale=0.375 / 2.0,
+                   label="sigma_a / sigma_s")
+    r_max, r_color = _split(nodes, links, ratio, True, (0, -450))
+    tint_d = _math(nodes, links, 'MULTIPLY', (600, -250), sigma_s, r_max, label="tint density")
+    tint = nodes.new("ShaderNodeVolumeAbsorption")
+    tint.name = "Paper Tint"
+    tint.location = (800, -200)
+    links.new(tint_d, tint.inputs["Density"])
+    links.new(r_color, tint.inputs["Color"])
+
+    add = nodes.new("ShaderNodeAddShader")
+    add.location = (900, 100)
+    links.new(scatter.outputs[0], add.inputs[0])
+    links.new(tint.outputs[0], add.inputs[1])
+    links.new(add.outputs[0], go.inputs["Volume"])
+    links.new(sigma_s, go.inputs["Scattering"])
+    return ng
+
+
+def _build_pigment_group():
+    ng = _new_group(transfer.PIGMENT_GROUP, transfer.PIGMENT_INPUTS, transfer.PIGMENT_OUTPUTS)
+    nodes, links = ng.nodes, ng.links
+    gi = nodes.new("NodeGroupInput")
+    gi.location = (-900, 0)
+    go = nodes.new("NodeGroupOutput")
+    go.location = (1300, 0)
+    i = gi.outputs
+    common = _math(nodes, links, 'MULTIPLY', (-700, -300), i["Strength"], i["Inverse Voxel Size"],
+                   label="strength / vs")
+    k_f = _math(nodes, links, 'MULTIPLY', (-500, 250), i["K Scale"], common)
+    s_f = _math(nodes, links, 'MULTIPLY', (-500, -250), i["S Scale"], common)
+    sig_a = _vmath(nodes, links, 'SCALE', (-320, 250), i["K"], scale=k_f, label="sigma_a (1/m)")
+    sig_s = _vmath(nodes, links, 'SCALE', (-320, -250), i["S"], scale=s_f, label="sigma_s (1/m)")
+    kd, kc = _split(nodes, links, sig_a, True, (-150, 250))
+    sd, sc = _split(nodes, links, sig_s, False, (-150, -250))
+    absorb = nodes.new("ShaderNodeVolumeAbsorption")
+    absorb.name = "Pigment Absorption"
+    absorb.location = (900, 250)
+    links.new(kd, absorb.inputs["Density"])
+    links.new(kc, absorb.inputs["Color"])
+    scat = nodes.new("ShaderNodeVolumeScatter")
+    scat.name = "Pigment Scatter"
+    scat.location = (900, -250)
+    links.new(sd, scat.inputs["Density"])
+    links.new(sc, scat.inputs["Color"])
+    add = nodes.new("ShaderNodeAddShader")
+    add.location = (1100, 0)
+    links.new(absorb.outputs[0], add.inputs[0])
+    links.new(scat.outputs[0], add.inputs[1])
+    links.new(add.outputs[0], go.inputs["Volume"])
+    return ng
+
+
+def paper_group():
+    """The shared "Pencilvox Paper" node group (built or rebuilt if needed)."""
+    ng = bpy.data.node_groups.get(transfer.PAPER_GROUP)
+    if not _group_is_current(ng, transfer.PAPER_INPUTS, transfer.PAPER_OUTPUTS):
+        ng = _build_paper_group()
+    return ng
+
+
+def pigment_group():
+    """The shared "Pencilvox Pigment" node group (built or rebuilt if needed)."""
+    ng = bpy.data.node_groups.get(transfer.PIGMENT_GROUP)
+    if not _group_is_current(ng, transfer.PIGMENT_INPUTS, transfer.PIGMENT_OUTPUTS):
+        ng = _build_pigment_group()
+    return ng
+
+
+# ---------------------------------------------------------------- the material
 
 def _attribute(nodes, grid, loc):
     n = nodes.new("ShaderNodeAttribute")
@@ -53,41 +259,41 @@ def _attribute(nodes, grid, loc):
     return n
 
 
-def _vector_split(nodes, links, vec_socket, scale_socket, inv_vs_socket, absorption, x, y):
-    """Per-voxel Density / Color sockets for an RGB coefficient vector (see module doc)."""
-    sep = nodes.new("ShaderNodeSeparateXYZ")
-    sep.location = (x, y)
-    links.new(vec_socket, sep.inputs[0])
-    m1 = _math(nodes, 'MAXIMUM', (x + 180, y), sep.outputs[0], sep.outputs[1], links)
-    mx = _math(nodes, 'MAXIMUM', (x + 360, y), m1.outputs[0], sep.outputs[2], links)
-    inv = _math(nodes, 'DIVIDE', (x + 540, y), 1.0, mx.outputs[0], links)  # safe: 1/0 -> 0
-    norm = nodes.new("ShaderNodeVectorMath")
-    norm.operation = 'SCALE'
-    norm.location = (x + 720, y)
-    links.new(vec_socket, norm.inputs[0])
-    links.new(inv.outputs[0], norm.inputs["Scale"])
-    color = norm.outputs[0]
-    if absorption:
-        sub = nodes.new("ShaderNodeVectorMath")
-        sub.operation = 'SUBTRACT'
-        sub.location = (x + 900, y)
-        sub.inputs[0].default_value = (1.0, 1.0, 1.0)
-        links.new(norm.outputs[0], sub.inputs[1])
-        color = sub.outputs[0]
-    d1 = _math(nodes, 'MULTIPLY', (x + 720, y - 200), mx.outputs[0], scale_socket, links)
-    dens = _math(nodes, 'MULTIPLY', (x + 900, y - 200), d1.outputs[0], inv_vs_socket, links)
-    return dens.outputs[0], color
+def _group_node(nodes, ng, name, loc):
+    n = nodes.new("ShaderNodeGroup")
+    n.node_tree = ng
+    n.name = name
+    n.label = ng.name
+    n.location = loc
+    n.width = 240
+    return n
 
 
-def build_canvas_material(name, voxel_size_m, paper=optics.DEFAULT_PAPER,
-                          paper_density=optics.PAPER_DENSITY_SCALE,
-                          pigment_strength=1.0, anisotropy=optics.PAPER_ANISOTROPY,
-                          has_pigment=True):
-    """A new material "<name> Pencilvox" for a canvas of voxel size ``voxel_size_m``."""
-    paper_rgb = optics.paper_preset(paper) if isinstance(paper, str) else tuple(paper)
+def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
+                          paper_density=transfer.SOLID_DENSITY,
+                          pigment_strength=1.0, anisotropy=transfer.ANISOTROPY,
+                          solid_threshold=None, ramp_start=transfer.RAMP_START,
+                          ramp_width=transfer.RAMP_WIDTH,
+                          loose_density=transfer.LOOSE_DENSITY, has_pigment=True):
+    """A new material "<name> Pencilvox" for a canvas of voxel size ``voxel_size_m``.
+
+    ``paper``: a preset name of transfer.PAPER_PRESETS or a linear RGB triple;
+    ``paper_density``: Solid Density (optical depth per voxel of solid paper);
+    ``solid_threshold``: the file's pencilvox_solid_threshold (None: 0.5).
+    """
+    paper_rgb = transfer.paper_preset(paper) if isinstance(paper, str) else \
+        tuple(float(c) for c in paper)
+    if len(paper_rgb) != 3:
+        raise ValueError("paper color must be 3 numbers, got %r" % (paper,))
     inv_vs = optics.per_voxel_to_density(1.0, voxel_size_m)  # 1 / vs, checks vs > 0
+    threshold = transfer.DEFAULT_SOLID_THRESHOLD if solid_threshold is None \
+        else float(solid_threshold)
+
     mat = bpy.data.materials.new(name + " Pencilvox")
     mat["pencilvox_material"] = 1
+    mat["pencilvox_paper_rgb"] = list(paper_rgb)
+    # The ramp makes a surface sharper than a voxel: march it in half voxels.
+    mat.cycles.volume_step_rate = transfer.VOLUME_STEP_RATE
     mat.use_nodes = True
     nt = mat.node_tree
     nodes, links = nt.nodes, nt.links
@@ -95,71 +301,45 @@ def build_canvas_material(name, voxel_size_m, paper=optics.DEFAULT_PAPER,
 
     out = nodes.new("ShaderNodeOutputMaterial")
     out.target = 'CYCLES'
-    out.location = (1900, 0)
+    out.location = (900, 0)
 
-    v_inv = _value(nodes, "inv_voxel_size", "1 / voxel size (1/m)", inv_vs, (-600, 300))
-    v_paper = _value(nodes, "paper_density", "Paper optical depth / voxel", paper_density, (-600, 200))
+    v_inv = nodes.new("ShaderNodeValue")
+    v_inv.name = NODE_PREFIX + "inv_voxel_size"
+    v_inv.label = "1 / voxel size (1/m)"
+    v_inv.outputs[0].default_value = inv_vs
+    v_inv.location = (-400, 350)
 
-    # Paper: pulp + talc.
-    a_pulp = _attribute(nodes, "pulp", (-600, 0))
-    a_talc = _attribute(nodes, "talc", (-600, -200))
-    occ = _math(nodes, 'ADD', (-380, 0), a_pulp.outputs["Fac"], a_talc.outputs["Fac"], links)
-    s1 = _math(nodes, 'MULTIPLY', (-200, 0), occ.outputs[0], v_paper.outputs[0], links)
-    sig_s = _math(nodes, 'MULTIPLY', (-20, 0), s1.outputs[0], v_inv.outputs[0], links)
-    scatter = nodes.new("ShaderNodeVolumeScatter")
-    scatter.name = NODE_PREFIX + "paper_scatter"
-    scatter.location = (700, 100)
-    scatter.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-    scatter.inputs["Anisotropy"].default_value = anisotropy
-    links.new(sig_s.outputs[0], scatter.inputs["Density"])
-
-    ratio = optics.paper_absorption_ratio(paper_rgb)
-    r_max, r_color = optics.split_coefficients(ratio, absorption=True)
-    tint = nodes.new("ShaderNodeVolumeAbsorption")
-    tint.name = NODE_PREFIX + "paper_tint"
-    tint.location = (700, -100)
-    tint.inputs["Color"].default_value = (*r_color, 1.0)
-    tint_d = _math(nodes, 'MULTIPLY', (400, -100), sig_s.outputs[0], r_max, links)
-    tint_d.name = NODE_PREFIX + "paper_tint_ratio"
-    links.new(tint_d.outputs[0], tint.inputs["Density"])
-    mat["pencilvox_paper_rgb"] = list(paper_rgb)
-
-    add = nodes.new("ShaderNodeAddShader")
-    add.location = (1000, 0)
-    links.new(scatter.outputs[0], add.inputs[0])
-    links.new(tint.outputs[0], add.inputs[1])
-    result = add.outputs[0]
+    a_pulp = _attribute(nodes, "pulp", (-600, 150))
+    a_talc = _attribute(nodes, "talc", (-600, -50))
+    occ = _math(nodes, links, 'ADD', (-380, 100), a_pulp.outputs["Fac"], a_talc.outputs["Fac"],
+                label="pulp + talc")
+    g_paper = _group_node(nodes, paper_group(), PAPER_NODE, (-100, 150))
+    gin = g_paper.inputs
+    links.new(occ, gin["Occupancy"])
+    gin["Paper Color"].default_value = (*paper_rgb, 1.0)
+    gin["Solid Threshold"].default_value = threshold
+    gin["Ramp Start"].default_value = float(ramp_start)
+    gin["Ramp Width"].default_value = float(ramp_width)
+    gin["Solid Density"].default_value = float(paper_density)
+    gin["Loose Density"].default_value = float(loose_density)
+    gin["Anisotropy"].default_value = float(anisotropy)
+    links.new(v_inv.outputs[0], gin["Inverse Voxel Size"])
+    result = g_paper.outputs["Volume"]
 
     if has_pigment:
-        v_k = _value(nodes, "pigment_k_scale", "Pigment K scale / voxel",
-                     optics.PIGMENT_K_SCALE * pigment_strength, (-600, -450))
-        v_s = _value(nodes, "pigment_s_scale", "Pigment S scale / voxel",
-                     optics.PIGMENT_S_SCALE * pigment_strength, (-600, -550))
-        a_k = _attribute(nodes, "pigment_k", (-600, -700))
-        a_s = _attribute(nodes, "pigment_s", (-600, -1000))
-        kd, kc = _vector_split(nodes, links, a_k.outputs["Vector"], v_k.outputs[0],
-                               v_inv.outputs[0], True, -380, -700)
-        sd, sc = _vector_split(nodes, links, a_s.outputs["Vector"], v_s.outputs[0],
-                               v_inv.outputs[0], False, -380, -1000)
-        absorb = nodes.new("ShaderNodeVolumeAbsorption")
-        absorb.name = NODE_PREFIX + "pigment_absorption"
-        absorb.location = (1000, -700)
-        links.new(kc, absorb.inputs["Color"])
-        links.new(kd, absorb.inputs["Density"])
-        pscat = nodes.new("ShaderNodeVolumeScatter")
-        pscat.name = NODE_PREFIX + "pigment_scatter"
-        pscat.location = (1000, -1000)
-        links.new(sc, pscat.inputs["Color"])
-        links.new(sd, pscat.inputs["Density"])
-        add2 = nodes.new("ShaderNodeAddShader")
-        add2.location = (1300, -400)
-        links.new(absorb.outputs[0], add2.inputs[0])
-        links.new(pscat.outputs[0], add2.inputs[1])
-        add3 = nodes.new("ShaderNodeAddShader")
-        add3.location = (1600, 0)
-        links.new(result, add3.inputs[0])
-        links.new(add2.outputs[0], add3.inputs[1])
-        result = add3.outputs[0]
+        a_k = _attribute(nodes, "pigment_k", (-600, -250))
+        a_s = _attribute(nodes, "pigment_s", (-600, -450))
+        g_pig = _group_node(nodes, pigment_group(), PIGMENT_NODE, (-100, -300))
+        pin = g_pig.inputs
+        links.new(a_k.outputs["Vector"], pin["K"])
+        links.new(a_s.outputs["Vector"], pin["S"])
+        pin["Strength"].default_value = float(pigment_strength)
+        links.new(v_inv.outputs[0], pin["Inverse Voxel Size"])
+        add = nodes.new("ShaderNodeAddShader")
+        add.location = (600, 0)
+        links.new(result, add.inputs[0])
+        links.new(g_pig.outputs["Volume"], add.inputs[1])
+        result = add.outputs[0]
 
     links.new(result, out.inputs["Volume"])
     return mat
@@ -168,3 +348,10 @@ def build_canvas_material(name, voxel_size_m, paper=optics.DEFAULT_PAPER,
 def set_voxel_size(mat, voxel_size_m):
     """Update the 1 / voxel size factor of an existing canvas material."""
     mat.node_tree.nodes[NODE_PREFIX + "inv_voxel_size"].outputs[0].default_value = 1.0 / voxel_size_m
+
+
+def set_paper_inputs(mat, **values):
+    """Set inputs of the material's "Pencilvox Paper" node by name, e.g. Solid_Density=8."""
+    node = mat.node_tree.nodes[PAPER_NODE]
+    for key, v in values.items():
+        node.inputs[key.replace("_", " ")].default_value = v

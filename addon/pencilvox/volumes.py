@@ -34,6 +34,8 @@ def store_info(vol, info):
     vol["pencilvox_voxel_size_mm"] = float(info.voxel_size_mm)
     if info.paper_depth is not None:
         vol["pencilvox_paper_depth"] = int(info.paper_depth)
+    if info.solid_threshold is not None:
+        vol["pencilvox_solid_threshold"] = float(info.solid_threshold)
     if info.format:
         vol["pencilvox_format"] = info.format
 
@@ -54,6 +56,7 @@ def canvas_info_of(ob):
         size_z=int(vol["pencilvox_size_z"]),
         voxel_size_mm=float(vol["pencilvox_voxel_size_mm"]),
         paper_depth=vol.get("pencilvox_paper_depth"),
+        solid_threshold=vol.get("pencilvox_solid_threshold"),
         grids=[g.name for g in vol.grids])
 
 
@@ -107,6 +110,7 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
             from . import shading
             mat = shading.build_canvas_material(name, info.voxel_size_m,
                                                 has_pigment="pigment_k" in loaded,
+                                                solid_threshold=info.solid_threshold,
                                                 **shading_options)
             vol.materials.append(mat)
     except Exception:
@@ -134,6 +138,12 @@ def reload_canvas(ob, view_layer=None):
     vol.filepath = path
     _load_grids(vol, abspath)
     store_info(vol, info)
+    if info.solid_threshold is not None:
+        from . import shading
+        for mat in vol.materials:
+            node = mat.node_tree.nodes.get(shading.PAPER_NODE) if mat and mat.node_tree else None
+            if node is not None:
+                node.inputs["Solid Threshold"].default_value = float(info.solid_threshold)
     # The grids' extent may have changed (pigment grows): keep the name safe.
     if cycles_workaround.max_offset_voxels(vol.name, info.voxel_size_m, info.active_dims) > \
             cycles_workaround.DEFAULT_TOLERANCE_VOXELS:

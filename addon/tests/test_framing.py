@@ -76,3 +76,11 @@ def test_sun_strength_and_presets():
         framing.preset_sun_elevation("desk")
     with pytest.raises(ValueError):
         framing.sun_rotation_euler(0, 0)
+
+
+def test_preset_irradiance():
+    from pencilvox.core import framing
+    assert framing.preset_irradiance("scan") == 1.0
+    assert 0.5 < framing.preset_irradiance("raking") < 1.0
+    with pytest.raises(ValueError):
+        framing.preset_irradiance("desk")

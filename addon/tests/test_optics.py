@@ -35,10 +35,10 @@ def test_km_ratio_inverts_r_inf():
     assert optics.km_ratio(1.0) == 0.0
 
 
-def test_paper_presets():
-    white = optics.paper_absorption_ratio(optics.paper_preset("white"))
-    brown = optics.paper_absorption_ratio(optics.paper_preset("brown"))
+def test_paper_absorption_ratio():
+    from pencilvox.core import transfer
+    white = optics.paper_absorption_ratio(transfer.paper_preset("white"))
+    brown = optics.paper_absorption_ratio(transfer.paper_preset("brown"))
     assert max(white) < 0.01            # white paper barely absorbs
     assert brown[2] > brown[0] > 0      # brown absorbs blue most
-    with pytest.raises(ValueError):
-        optics.paper_preset("papyrus")
+    assert optics.paper_absorption_ratio((1.0, 1.0, 1.0)) == (0.0, 0.0, 0.0)

@@ -22,6 +22,12 @@ RAKING_SUN_ELEVATION_DEG = 10.0
 DEFAULT_SUN_AZIMUTH_DEG = 135.0
 
 PRESETS = ("scan", "raking")
+# Sun irradiance on the sheet plane, as a fraction of the calibrated pi (a
+# white Lambertian plane = 1.0).  At 10 degrees the sunlit flanks of fibers
+# get up to ~3x the plane's irradiance: at 1.0 about half of a raking image
+# of table1-1 paper (2 px per voxel, after the reconstruction filter) is
+# clipped white; at 0.7, 13 %, with a mean of 0.87 sRGB (examples/paper).
+PRESET_IRRADIANCE = {"scan": 1.0, "raking": 0.7}
 
 
 def parse_resolution(text: str) -> Tuple[int, Optional[int]]:
@@ -125,3 +131,11 @@ def preset_sun_elevation(preset: str) -> float:
     if preset == "raking":
         return RAKING_SUN_ELEVATION_DEG
     raise ValueError("unknown preset %r (one of: %s)" % (preset, ", ".join(PRESETS)))
+
+
+def preset_irradiance(preset: str) -> float:
+    """Sun irradiance factor of a preset (see PRESET_IRRADIANCE)."""
+    try:
+        return PRESET_IRRADIANCE[preset]
+    except KeyError:
+        raise ValueError("unknown preset %r (one of: %s)" % (preset, ", ".join(PRESETS)))

@@ -7,13 +7,10 @@ object-space unit; our grids' transform is in metres and the object has scale
 across one voxel (DESIGN 6, TOOLCHAIN "density per object-space unit").
 Every scale below is therefore "optical depth per voxel":
 
-* paper: sigma_s = PAPER_DENSITY_SCALE * (pulp + talc) / vs.  With the
-  default 2.0 a typical column (occupancy summing to ~3 over the 6 paper
-  layers) has optical depth ~6: nearly opaque, white, but thin spots between
-  fibers let the dark background through, which is the paper texture.
-  (Real 80 g/m^2 paper: Kubelka-Munk S*W ~ 3 - 5, i.e. sigma_s*d ~ 4 - 7.)
-  The paper's tint is a small absorption sigma_a = ratio_rgb * sigma_s with
-  ratio from the target reflectance R_inf of a thick stack (``paper_absorption_ratio``).
+* paper: sigma_s from the paper color transfer function of core/transfer.py
+  (a ramp of occupancy around the solid threshold).  The paper's tint is a
+  small absorption sigma_a = ratio_rgb * sigma_s with ratio from the target
+  reflectance R_inf of a thick stack (``paper_absorption_ratio``).
 * pigment: Kubelka-Munk K, S of DESIGN 5 are taken per voxel of thickness,
   i.e. a voxel holding amount a of a pigment is a KM layer of thickness a
   voxel units.  With the usual diffusion relations K = 2 sigma_a and
@@ -28,18 +25,8 @@ the material does the same per voxel with math nodes.
 """
 from typing import Dict, Sequence, Tuple
 
-PAPER_DENSITY_SCALE = 2.0
 PIGMENT_K_SCALE = 0.5        # sigma_a = K / 2
 PIGMENT_S_SCALE = 4.0 / 3.0  # sigma_s = 4 S / 3
-PAPER_ANISOTROPY = 0.0
-
-# Target reflectance (linear RGB) of an infinitely thick stack of the paper.
-PAPER_PRESETS: Dict[str, Tuple[float, float, float]] = {
-    "white": (0.92, 0.91, 0.87),   # white drawing paper, slightly warm
-    "brown": (0.50, 0.38, 0.26),   # kraft / brown paper
-    "washi": (0.88, 0.85, 0.76),   # unbleached Japanese paper
-}
-DEFAULT_PAPER = "white"
 
 
 def per_voxel_to_density(optical_depth_per_voxel: float, voxel_size_m: float) -> float:
@@ -74,11 +61,3 @@ def split_coefficients(rgb: Sequence[float], absorption: bool) -> Tuple[float, T
     if absorption:
         return m, tuple(1.0 - c for c in n)
     return m, n
-
-
-def paper_preset(name: str) -> Tuple[float, float, float]:
-    try:
-        return PAPER_PRESETS[name]
-    except KeyError:
-        raise ValueError("unknown paper color %r (one of: %s)"
-                         % (name, ", ".join(sorted(PAPER_PRESETS))))
