@@ -45,16 +45,6 @@ struct Placement {
   float shift_x, shift_y;
 };
 
-// floor and ceil without a libm call (x86-64's baseline has no roundss).
-inline int fast_floor(float x) {
-  const int i = static_cast<int>(x);
-  return i - (x < static_cast<float>(i));
-}
-inline int fast_ceil(float x) {
-  const int i = static_cast<int>(x);
-  return i + (x > static_cast<float>(i));
-}
-
 float spread(Rng& rng, double mean, double rel) {
   return static_cast<float>(mean * (1.0 + rel * rng.uniform(-1.0, 1.0)));
 }
@@ -267,21 +257,15 @@ class PaperBuilder {
     if (cancelled.load()) throw Cancelled();
   }
 
-  /// Adds density x overlap of [lo, hi) with each layer to one column: the
-  /// two end layers get their partial share, the ones between all of it.
+  /// Adds density x overlap of [lo, hi) with each layer to one column.
   void add_interval(float* column, float lo, float hi, float density) const {
-    lo = std::max(lo, 0.f);
-    hi = std::min(hi, static_cast<float>(p_.depth));
-    if (hi <= lo) return;
-    const int first = static_cast<int>(lo);  // lo >= 0: truncation is floor
-    const int last = static_cast<int>(hi);
-    if (first == last) {
-      column[first] += density * (hi - lo);
-      return;
+    // Branch-free over the few paper layers: the compiler vectorises it and
+    // no mispredicted loop bounds stall the scan.
+    const int depth = p_.depth;
+    for (int k = 0; k < depth; ++k) {
+      const float overlap = std::min(hi, float(k + 1)) - std::max(lo, float(k));
+      column[k] += density * std::max(overlap, 0.f);
     }
-    column[first] += density * (float(first + 1) - lo);
-    for (int k = first + 1; k < last; ++k) column[k] += density;
-    if (last < p_.depth) column[last] += density * (hi - float(last));
   }
 
   /// Solves lo <= a * y + b <= hi for y, intersecting [y0, y1].
@@ -318,16 +302,16 @@ class PaperBuilder {
                      tb * rod.ux - d_hi * rod.uy};
       const float x_lo = std::min(std::min(xs[0], xs[1]), std::min(xs[2], xs[3])) + cx;
       const float x_hi = std::max(std::max(xs[0], xs[1]), std::max(xs[2], xs[3])) + cx;
-      const int ia = std::max(i0, fast_floor(x_lo - 0.5f));
-      const int ib = std::min(i1, fast_ceil(x_hi + 0.5f));
+      const int ia = std::max(i0, static_cast<int>(std::floor(x_lo - 0.5f)));
+      const int ib = std::min(i1, static_cast<int>(std::ceil(x_hi + 0.5f)));
       for (int i = ia; i < ib; ++i) {
         const float px = i + 0.5f - cx;
         float y0 = -1e30f, y1 = 1e30f;
         clip_linear(rod.ux, -px * rod.uy, d_lo, d_hi, y0, y1);
         clip_linear(rod.uy, px * rod.ux, ta, tb, y0, y1);
         if (y1 < y0) continue;
-        const int ja = std::max(0, fast_ceil(std::max(y0 + cy - 0.5f, -1.f)));
-        const int jb = std::min(p_.size_y - 1, fast_floor(std::min(y1 + cy - 0.5f, float(p_.size_y))));
+        const int ja = std::max(0, static_cast<int>(std::ceil(y0 + cy - 0.5f)));
+        const int jb = std::min(p_.size_y - 1, static_cast<int>(std::floor(y1 + cy - 0.5f)));
         float* column = pulp + canvas_.paper_index(i, std::max(ja, 0), 0);
         for (int j = ja; j <= jb; ++j, column += p_.depth) {
           const float py = j + 0.5f - cy;
@@ -357,16 +341,16 @@ class PaperBuilder {
   void draw_disk(const Disk& disk, const Placement& pl, int i0, int i1) {
     const float cx = disk.cx + pl.shift_x, cy = disk.cy + pl.shift_y;
     const float reach = disk.radius + 0.5f;
-    const int ia = std::max(i0, fast_floor(cx - reach));
-    const int ib = std::min(i1, fast_ceil(cx + reach) + 1);
+    const int ia = std::max(i0, static_cast<int>(std::floor(cx - reach)));
+    const int ib = std::min(i1, static_cast<int>(std::ceil(cx + reach)) + 1);
     const float lo = disk.cz - 0.5f * disk.thickness, hi = disk.cz + 0.5f * disk.thickness;
     float* talc = canvas_.talc_data();
     for (int i = ia; i < ib; ++i) {
       const float px = i + 0.5f - cx;
       if (std::fabs(px) >= reach) continue;
       const float half = std::sqrt(reach * reach - px * px);
-      const int ja = std::max(0, fast_ceil(cy - half - 0.5f));
-      const int jb = std::min(p_.size_y - 1, fast_floor(cy + half - 0.5f));
+      const int ja = std::max(0, static_cast<int>(std::ceil(cy - half - 0.5f)));
+      const int jb = std::min(p_.size_y - 1, static_cast<int>(std::floor(cy + half - 0.5f)));
       for (int j = ja; j <= jb; ++j) {
         const float py = j + 0.5f - cy;
         // Anti-aliased rim: the share of the column inside the disk edge.
@@ -380,7 +364,7 @@ class PaperBuilder {
   /// Densities on a grid of 1/4096: far finer than any optical effect, and
   /// the zero low bits let the compressed .vdb shrink by half (exact either
   /// way). 1 - p stays on the grid, so (L - P) U P stays exact too.
-  static float quantize(float v) { return static_cast<float>(static_cast<int>(v * 4096.f + 0.5f)) * (1.f / 4096.f); }  // v >= 0
+  static float quantize(float v) { return std::round(v * 4096.f) * (1.f / 4096.f); }
 
   /// Clamps the sums and applies (L - P) U P: talc only where pulp left room.
   void combine() {
