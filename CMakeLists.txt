@@ -38,6 +38,12 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
   add_test(NAME python_module
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/native/python/tests)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT "PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
+  # The CLI's contract on hard inputs (exit codes, one-line errors, no partial
+  # files, clipping warnings, kills, determinism): native/tests/cli.
+  add_test(NAME cli_contract
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/native/tests/cli)
+  set_tests_properties(cli_contract PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PENCILVOX_CLI=$<TARGET_FILE:pencilvox>;PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
   add_test(NAME python_addon_logic
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/addon/tests)
   set_tests_properties(python_addon_logic PROPERTIES ENVIRONMENT "PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")

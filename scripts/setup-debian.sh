@@ -8,7 +8,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
-  build-essential cmake ninja-build ccache pkg-config git clang \
+  build-essential cmake ninja-build ccache pkg-config git clang libclang-rt-14-dev \
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev \
   pybind11-dev python3-dev \
   libopenimageio-dev openimageio-tools python3-openimageio \

@@ -53,7 +53,7 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
         report["operations"] = apply_operations(d, doc, bar);
         return d;
       }
-      Drawing d = read_drawing_vdb(opt->from);
+      Drawing d = read_drawing_vdb(opt->from, global.max_memory_bytes());
       report["from"] = opt->from;
       report["before"] = canvas_totals(d.canvas);
       report["operations"] = continue_drawing(d, doc, bar);
@@ -64,6 +64,15 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
     write_drawing_vdb(drawing, opt->output);
     if (!opt->pigment_output.empty()) write_pigment_vdb(drawing, opt->pigment_output);
     if (!opt->report.empty()) write_text_file(opt->report, report.dump(2) + "\n");
+    // Strokes reaching off the sheet are clipped, with a warning (after the
+    // writes, so that a failure stays one line on stderr).
+    const Json& reports = report["operations"];
+    for (std::size_t n = 0; n < reports.size() && n < doc.operations.size(); ++n) {
+      const std::uint64_t clipped = reports[n].value("clipped_columns", std::uint64_t(0));
+      if (clipped > 0)
+        std::fprintf(stderr, "pencilvox: warning: %s: %llu footprint columns lie outside the sheet and were clipped\n",
+                     doc.operations[n].path.c_str(), static_cast<unsigned long long>(clipped));
+    }
     if (!global.quiet)
       std::printf("%s: %zu operations applied, pigment total %.3f, %.2f s\n", opt->output.c_str(),
                   drawing.applied_operations, report["after"]["pigment_total"].get<double>(), seconds_since(start));

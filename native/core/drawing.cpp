@@ -10,13 +10,20 @@
 
 namespace pencilvox {
 
+std::string format_bytes(std::size_t bytes) {
+  const double b = static_cast<double>(bytes);
+  if (b >= double(1 << 30)) return fmt::format("{:.2f} GiB", b / double(1 << 30));
+  if (b >= double(1 << 20)) return fmt::format("{:.1f} MiB", b / double(1 << 20));
+  return fmt::format("{:.1f} KiB", b / 1024.0);
+}
+
 void check_memory(const PaperParams& paper, std::size_t max_bytes) {
   const std::size_t need = Canvas::estimate_bytes(paper_shape(paper));
   if (need > max_bytes)
-    throw InputError(fmt::format("paper: a {} x {} x {} canvas needs {:.2f} GiB, more than the limit of {:.2f} GiB "
+    throw InputError(fmt::format("paper: a {} x {} x {} canvas needs {}, more than the limit of {} "
                                  "(raise it with --max-memory)",
-                                 paper.size_x, paper.size_y, paper.depth, double(need) / (1 << 30),
-                                 double(max_bytes) / (1 << 30)));
+                                 paper.size_x, paper.size_y, paper.depth, format_bytes(need),
+                                 format_bytes(max_bytes)));
 }
 
 Drawing make_paper(const Document& doc, ProgressSink& progress, std::size_t max_bytes) {

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/canvas.h"
@@ -26,6 +27,9 @@ inline constexpr std::size_t kDefaultMaxMemoryBytes = std::size_t(16) << 30;
 /// Throws InputError, with the size it would need, when the canvas of these
 /// parameters is over the limit.
 void check_memory(const PaperParams& paper, std::size_t max_bytes);
+
+/// A size for messages: "1342.81 GiB", "2.3 MiB", "12.0 KiB".
+std::string format_bytes(std::size_t bytes);
 
 /// Builds the paper of a document (no operations yet).
 Drawing make_paper(const Document& doc, ProgressSink& progress = null_progress(),

@@ -163,6 +163,7 @@ std::optional<std::string> JsonObjectReader::optional_string(const std::string& 
 
 std::vector<double> JsonObjectReader::numbers(const std::string& key, std::size_t n, Range range) {
   read_.insert(key);
+  if (!has(key)) fail_at(path_.empty() ? "document" : path_, fmt::format("missing field '{}'", key));
   const Json& v = value_.at(key);
   const std::string p = field_path(key);
   if (!v.is_array() || v.size() != n)

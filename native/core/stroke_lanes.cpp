@@ -27,20 +27,48 @@ SegmentFootprint segment_footprint(float ax, float ay, float bx, float by, float
   const int i0 = static_cast<int>(std::floor(x0 - 0.5f)), i1 = static_cast<int>(std::ceil(x1 + 0.5f));
   const int j0 = static_cast<int>(std::floor(y0 - 0.5f)), j1 = static_cast<int>(std::ceil(y1 + 0.5f));
   f.bounds = {std::max(i0, 0), std::max(j0, 0), std::min(i1, nx), std::min(j1, ny)};
-  for (int j = j0; j < j1; ++j)
-    for (int i = i0; i < i1; ++i) {
-      const float px = i + 0.5f - ax, py = j + 0.5f - ay;
-      const float t = px * f.vx + py * f.vy;
-      const float s = px * nxv + py * nyv;
-      if (t < 0.f || t >= f.length || s < -half || s >= half) continue;
-      if (i < 0 || j < 0 || i >= nx || j >= ny) {
-        ++f.clipped;
-        continue;
+  // In row j the footprint is one run of columns: t and s are each monotone
+  // in i (a constant times i plus a constant, and rounding is monotone), so
+  // each of the four bounds holds on a half-line of i, found by bisection.
+  // Only the columns on the sheet are visited: a stroke reaching far off the
+  // sheet costs rows x log(width) steps, not its whole bounding box (a
+  // diagonal from (-1e6, -1e6) to (1e6, 1e6) used to take 4e12).
+  for (int j = j0; j < j1; ++j) {
+    const float py = j + 0.5f - ay;
+    auto t_at = [&](int i) {
+      const float px = i + 0.5f - ax;
+      return px * f.vx + py * f.vy;
+    };
+    auto s_at = [&](int i) {
+      const float px = i + 0.5f - ax;
+      return px * nxv + py * nyv;
+    };
+    int lo = i0, hi = i1;  // the run [lo, hi)
+    // `holds` is false then true over [i0, i1) when `rising`, true then false otherwise.
+    auto bound = [&](bool rising, auto&& holds) {
+      int a = i0, b = i1;  // bisects for the first i where holds(i) == rising
+      while (a < b) {
+        const int m = a + (b - a) / 2;
+        if (holds(m) == rising) b = m;
+        else a = m + 1;
       }
+      if (rising) lo = std::max(lo, a);
+      else hi = std::min(hi, a);
+    };
+    bound(f.vx > 0.f, [&](int i) { return !(t_at(i) < 0.f); });
+    bound(!(f.vx > 0.f), [&](int i) { return !(t_at(i) >= f.length); });
+    bound(nxv > 0.f, [&](int i) { return !(s_at(i) < -half); });
+    bound(!(nxv > 0.f), [&](int i) { return !(s_at(i) >= half); });
+    if (lo >= hi) continue;
+    const int on_lo = j < 0 || j >= ny ? 0 : std::max(lo, 0), on_hi = j < 0 || j >= ny ? 0 : std::min(hi, nx);
+    f.clipped += static_cast<std::size_t>(hi - lo) - static_cast<std::size_t>(std::max(0, on_hi - on_lo));
+    for (int i = on_lo; i < on_hi; ++i) {
+      const float t = t_at(i), s = s_at(i);
       const int lane = std::min(lanes - 1, static_cast<int>(std::floor(s + half)));
       f.lanes[static_cast<std::size_t>(lane)].push_back({i, j, t, s});
       ++f.columns;
     }
+  }
   for (auto& lane : f.lanes)
     std::stable_sort(lane.begin(), lane.end(), [](const LaneColumn& a, const LaneColumn& b) { return a.t < b.t; });
   return f;

@@ -17,6 +17,7 @@
 #include "core/json_reader.h"
 #include "core/large_buffer.h"
 #include "io/atomic_output.h"
+#include "io/vdb_archive.h"
 
 namespace pencilvox {
 
@@ -199,19 +200,15 @@ std::int64_t meta_int(const openvdb::MetaMap& meta, const std::string& path, con
 }
 
 template <class GridT>
-typename GridT::Ptr read_grid(openvdb::io::File& file, const std::string& path, const char* name,
+typename GridT::Ptr read_grid(const VdbArchive& file, const std::string& path, const char* name,
                               const char* type_name) {
-  if (!file.hasGrid(name)) bad_file(path, fmt::format("missing grid '{}'", name));
-  openvdb::GridBase::Ptr base;
-  try {
-    base = file.readGrid(name);
-  } catch (const openvdb::Exception& e) {
-    bad_file(path, fmt::format("grid '{}' cannot be read (truncated or damaged file?): {}", name, e.what()));
-  } catch (const std::exception& e) {
-    bad_file(path, fmt::format("grid '{}' cannot be read (truncated or damaged file?): {}", name, e.what()));
-  }
-  auto grid = openvdb::gridPtrCast<GridT>(base);
-  if (!grid) bad_file(path, fmt::format("grid '{}' must be of type {}, is {}", name, type_name, base->valueType()));
+  const VdbArchive::Grid* entry = file.find(name);
+  if (!entry) bad_file(path, fmt::format("missing grid '{}'", name));
+  if (entry->value_type != type_name)
+    bad_file(path, fmt::format("grid '{}' must be of type {}, is {}", name, type_name,
+                               entry->value_type.empty() ? "of an unknown type" : entry->value_type));
+  auto grid = openvdb::gridPtrCast<GridT>(file.read_grid(*entry));
+  if (!grid) bad_file(path, fmt::format("grid '{}' must be of type {}", name, type_name));
   return grid;
 }
 
@@ -235,18 +232,12 @@ void check_unit_range(const float* data, std::size_t n, const char* name, const 
 
 }  // namespace
 
-Drawing read_drawing_vdb(const std::string& path) {
+Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
   init_openvdb();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) bad_file(path, "no such file");
-  if (std::filesystem::is_directory(path, ec)) bad_file(path, "is a folder, not a .vdb file");
-  openvdb::io::File file(path);
-  try {
-    file.open(/*delayLoad=*/false);
-  } catch (const std::exception& e) {
-    bad_file(path, fmt::format("not a readable OpenVDB file: {}", e.what()));
-  }
-  const openvdb::MetaMap::Ptr meta = file.getMetadata();
+  // VdbArchive checks the file's structure before OpenVDB reads it, and
+  // gives OpenVDB one grid's bytes at a time (damaged files, vdb_archive.h).
+  const VdbArchive file(path);
+  const openvdb::MetaMap::Ptr meta = file.metadata();
   auto format = meta->getMetadata<openvdb::StringMetadata>("pencilvox_format");
   if (!format) bad_file(path, "not a Pencilvox canvas (no 'pencilvox_format' metadata)");
   const std::string prefix = "pencilvox.vdb/";
@@ -275,6 +266,11 @@ Drawing read_drawing_vdb(const std::string& path) {
     bad_file(path, e.what());
   }
 
+  const std::size_t need = Canvas::estimate_bytes(shape);
+  if (need > max_bytes)
+    bad_file(path, fmt::format("a {} x {} x {} canvas needs {}, more than the limit of {} (raise it with --max-memory)",
+                               shape.size_x, shape.size_y, shape.paper_depth, format_bytes(need),
+                               format_bytes(max_bytes)));
   std::unique_ptr<Drawing> d;
   try {
     d.reset(new Drawing{document, static_cast<std::size_t>(applied), Canvas(shape)});
@@ -291,7 +287,6 @@ Drawing read_drawing_vdb(const std::string& path) {
   read_grid<FloatGrid>(file, path, kDensity, "float");  // derived; present in every file
   auto pigment_k = read_grid<Vec3SGrid>(file, path, kPigmentK, "vec3s");
   auto pigment_s = read_grid<Vec3SGrid>(file, path, kPigmentS, "vec3s");
-  file.close();
 
   check_inside(*pulp, paper, path);
   check_inside(*talc, paper, path);
@@ -333,20 +328,9 @@ Drawing read_drawing_vdb(const std::string& path) {
 
 std::vector<GridSummary> list_grids(const std::string& path) {
   init_openvdb();
-  openvdb::io::File file(path);
-  try {
-    file.open();
-  } catch (const std::exception& e) {
-    bad_file(path, fmt::format("not a readable OpenVDB file: {}", e.what()));
-  }
   std::vector<GridSummary> out;
-  const openvdb::GridPtrVecPtr all = file.readAllGridMetadata();  // keep it alive through the loop
-  for (const auto& g : *all) {
-    GridSummary s{g->getName(), g->valueType(), 0};
-    if (auto count = g->getMetadata<openvdb::Int64Metadata>("file_voxel_count")) s.active_voxels = count->value();
-    out.push_back(s);
-  }
-  file.close();
+  const VdbArchive file(path);
+  for (const auto& g : file.grids()) out.push_back({g.name, g.value_type, g.active_voxels});
   return out;
 }
 

@@ -26,8 +26,9 @@ void write_pigment_vdb(const Drawing& drawing, const std::string& path);
 /// Reads a drawing back, exactly as written. Throws InputError naming the
 /// file and the problem: not a VDB file, truncated, a newer format, a missing
 /// grid, a grid of the wrong type, voxels outside the canvas or values out
-/// of range.
-Drawing read_drawing_vdb(const std::string& path);
+/// of range, or a canvas needing more than `max_bytes` (checked before it
+/// is allocated: the sizes come from the file's metadata).
+Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes = kDefaultMaxMemoryBytes);
 
 struct GridSummary {
   std::string name, type;

@@ -4,6 +4,8 @@ add_executable(pencilvox_tests
   test_accessibility.cpp
   test_canvas.cpp
   test_document.cpp
+  test_eraser.cpp
+  test_hard_inputs.cpp
   test_paper.cpp
   test_pencil.cpp
 )

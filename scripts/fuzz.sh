@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Builds the libFuzzer targets (clang++, ASan + UBSan, PENCILVOX_FUZZ) into
+# build-fuzz/ and runs each for SECONDS (default 60). Fails on the first
+# crash, sanitizer report, leak, timeout or escaped non-InputError, leaving
+# the input in build-fuzz/fuzz-artifacts/. New inputs that reach new code go
+# to build-fuzz/fuzz-corpus/ (kept between runs; the committed seeds in
+# native/fuzz/corpus stay as they are). docs/TESTING.md.
+#
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     TARGET: document, vdb_reader
+#   FUZZ_BUILD_DIR  build folder (default build-fuzz)
+#   FUZZ_FLAGS      extra libFuzzer flags, e.g. "-fork=2" or "-seed=1"
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_PER_TARGET=${1:-60}
+shift || true
+TARGETS=("$@")
+[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(document vdb_reader)
+BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    -DPENCILVOX_FUZZ=ON -DPENCILVOX_BUILD_TESTS=OFF -DPENCILVOX_BUILD_BENCH=OFF -DPENCILVOX_BUILD_PYTHON=OFF \
+    -DPython3_EXECUTABLE=/usr/bin/python3
+fi
+cmake --build "$BUILD_DIR" --parallel "$(nproc)" --target "${TARGETS[@]/#/fuzz_}"
+
+# OpenVDB's own leaks when a damaged tree fails to read are known (see the file).
+export LSAN_OPTIONS="suppressions=$PWD/native/fuzz/lsan_suppressions.txt:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+status=0
+for target in "${TARGETS[@]}"; do
+  case "$target" in
+    document) corpus=document; extra=(-dict=native/fuzz/document.dict) ;;
+    # OpenVDB leaks the nodes of a damaged tree it fails to read (~270 KB each
+    # time; native/fuzz/lsan_suppressions.txt): in one process they add up to
+    # the RSS limit within minutes, so this target runs in fork mode, whose
+    # short-lived children give the memory back.
+    vdb_reader) corpus=vdb; extra=(-fork=1) ;;
+    *) echo "fuzz.sh: unknown target '$target' (document, vdb_reader)" >&2; exit 2 ;;
+  esac
+  work="$BUILD_DIR/fuzz-corpus/$corpus"
+  artifacts="$BUILD_DIR/fuzz-artifacts"
+  mkdir -p "$work" "$artifacts"
+  echo "== fuzz_$target for ${SECONDS_PER_TARGET} s"
+  # shellcheck disable=SC2086
+  if ! "$BUILD_DIR/native/fuzz/fuzz_$target" -max_total_time="$SECONDS_PER_TARGET" -timeout=30 \
+      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/$target-" "${extra[@]}" \
+      ${FUZZ_FLAGS:-} "$work" "native/fuzz/corpus/$corpus" "native/fuzz/regressions/$corpus"; then
+    echo "fuzz.sh: fuzz_$target failed; the input is in $artifacts/ (see docs/TESTING.md)" >&2
+    status=1
+    break
+  fi
+done
+exit $status
