@@ -13,4 +13,9 @@ add_library(pencilvox_io STATIC
   vdb_archive.cpp
 )
 target_link_libraries(pencilvox_io PUBLIC pencilvox_core PRIVATE OpenVDB::openvdb PkgConfig::OIIO)
+# vdb_archive.cpp checks Blosc chunks before OpenVDB decompresses them.
+if(TARGET Blosc::blosc)
+  target_link_libraries(pencilvox_io PRIVATE Blosc::blosc)
+  target_compile_definitions(pencilvox_io PRIVATE PENCILVOX_HAVE_BLOSC=1)
+endif()
 target_compile_options(pencilvox_io PRIVATE -Wall -Wextra)

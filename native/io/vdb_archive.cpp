@@ -15,6 +15,10 @@
 #include <sstream>
 #include <streambuf>
 
+#ifdef PENCILVOX_HAVE_BLOSC
+#include <blosc.h>
+#endif
+
 #include "core/error.h"
 
 namespace pencilvox {
@@ -146,34 +150,49 @@ std::uint64_t walk_metadata(Cursor& c, const std::string& what, std::uint64_t ma
 /// A read-only stream over bytes in memory; with exceptions on, a read past
 /// their end throws (OpenVDB would otherwise go on reading nothing).
 ///
-/// OpenVDB 10's bloscFromStream reads a chunk's int64 size and, when it is
-/// negative (an uncompressed chunk), reads -size bytes into a buffer of the
-/// chunk's expected size *before* comparing the two: a damaged size
-/// overflows the heap (found by fuzzing; later OpenVDB versions compare
-/// first). OpenVDB's Blosc writer never writes uncompressed chunks, so for a
-/// Blosc grid this buffer refuses the one read that pattern makes: 8 bytes
-/// holding a negative number, then exactly minus that many bytes.
+/// For a Blosc grid it also guards OpenVDB 10's bloscFromStream, which reads
+/// a chunk's int64 size and then (found by fuzzing):
+/// - when the size is negative (an uncompressed chunk), reads -size bytes
+///   into a buffer of the chunk's expected size *before* comparing the two:
+///   a damaged size overflows the heap (later OpenVDB versions compare
+///   first). OpenVDB's Blosc writer never writes uncompressed chunks, so that
+///   read is refused;
+/// - when it is positive, hands the bytes to Blosc, which trusts the chunk's
+///   own header and reads past the buffer when it is damaged: the chunk is
+///   first checked with blosc_cbuffer_validate.
+/// Both are recognised by their pattern: 8 bytes holding a size, then a
+/// read of exactly that many bytes (or minus that many), in the tree only
+/// (from `tree_begin` on): in the metadata an int64 (a voxel count of 4, say)
+/// is often followed by a string length of the same value.
 class MemoryBuffer : public std::streambuf {
  public:
-  MemoryBuffer(std::string& bytes, bool refuse_raw_chunks) : refuse_raw_chunks_(refuse_raw_chunks) {
+  MemoryBuffer(std::string& bytes, bool blosc_grid, std::size_t tree_begin = 0)
+      : blosc_grid_(blosc_grid), tree_begin_(static_cast<std::streamsize>(tree_begin)) {
     setg(bytes.data(), bytes.data(), bytes.data() + bytes.size());
   }
-  bool refused() const { return refused_; }
+  /// Why a read was refused, or "".
+  const std::string& refused() const { return refused_; }
 
  protected:
   std::streamsize xsgetn(char* out, std::streamsize n) override {
-    if (refuse_raw_chunks_ && last_was_negative_ && n > 0 && n == -last_value_) {
-      refused_ = true;
-      return 0;  // nothing copied: the stream fails and throws
+    const std::streamsize left = egptr() - gptr();
+    const bool in_tree = blosc_grid_ && gptr() - eback() >= tree_begin_;
+    if (in_tree && last_was_size_ && n > 0) {
+      if (n == -last_size_) return refuse("a Blosc chunk claims to be stored uncompressed");
+#ifdef PENCILVOX_HAVE_BLOSC
+      std::size_t nbytes = 0;
+      if (n == last_size_ && (n > left || blosc_cbuffer_validate(gptr(), static_cast<std::size_t>(n), &nbytes) != 0))
+        return refuse("a Blosc chunk is damaged");
+#endif
     }
-    const std::streamsize got = std::min<std::streamsize>(n, egptr() - gptr());
+    const std::streamsize got = std::min<std::streamsize>(n, left);
+    last_was_size_ = false;
     if (got <= 0) return 0;  // (OpenVDB reads 0 bytes into empty vectors' null data())
     std::memcpy(out, gptr(), static_cast<std::size_t>(got));
     setg(eback(), gptr() + got, egptr());
-    last_was_negative_ = false;
-    if (got == 8) {
-      std::memcpy(&last_value_, out, 8);
-      last_was_negative_ = last_value_ < 0;
+    if (in_tree && got == 8) {
+      std::memcpy(&last_size_, out, 8);
+      last_was_size_ = true;
     }
     return got;
   }
@@ -185,15 +204,21 @@ class MemoryBuffer : public std::streambuf {
   pos_type seekpos(pos_type pos, std::ios_base::openmode) override {
     if (off_type(pos) < 0 || off_type(pos) > egptr() - eback()) return pos_type(off_type(-1));
     setg(eback(), eback() + off_type(pos), egptr());
-    last_was_negative_ = false;
+    last_was_size_ = false;
     return pos;
   }
 
  private:
-  bool refuse_raw_chunks_;
-  bool refused_ = false;
-  bool last_was_negative_ = false;
-  std::int64_t last_value_ = 0;
+  std::streamsize refuse(const char* why) {
+    refused_ = why;
+    return 0;  // nothing copied: the stream fails and throws
+  }
+
+  bool blosc_grid_;
+  std::streamsize tree_begin_;
+  std::string refused_;
+  bool last_was_size_ = false;
+  std::int64_t last_size_ = 0;
 };
 
 /// OpenVDB (built without log4cplus) prints its warnings about damaged
@@ -292,6 +317,7 @@ VdbArchive::VdbArchive(std::string path) : path_(std::move(path)) {
     // Every leaf takes at least its 64-byte value mask in the file.
     g.active_voxels = walk_metadata(gc, what + " metadata", (g.grid_end - g.grid_begin) / 64 + 1);
     gc.string(what + " transform");
+    g.transform_name_end = gc.pos();
     grids_.push_back(std::move(g));
     c.reset(grids_.back().grid_end, size_);
   }
@@ -316,7 +342,7 @@ openvdb::MetaMap::Ptr VdbArchive::metadata() const {
   std::string bytes = header_ + read_bytes(kHeaderBytes, metadata_end_);
   append(bytes, std::int32_t(0));  // no grids
   try {
-    MemoryBuffer buffer(bytes, /*refuse_raw_chunks=*/false);
+    MemoryBuffer buffer(bytes, /*blosc_grid=*/false);
     std::istream is(&buffer);
     is.exceptions(std::ios::failbit | std::ios::badbit);
     const QuietCerr quiet;
@@ -334,7 +360,9 @@ openvdb::GridBase::Ptr VdbArchive::read_grid(const Grid& grid) const {
   append(bytes, std::int32_t(1));
   bytes += read_bytes(grid.descriptor_begin, grid.grid_end);
   const bool blosc_only = (grid.compression & openvdb::io::COMPRESS_BLOSC) && !(grid.compression & openvdb::io::COMPRESS_ZIP);
-  MemoryBuffer buffer(bytes, /*refuse_raw_chunks=*/blosc_only);
+  // The tree starts after the transform's map, past the end of its name.
+  const std::size_t tree_begin = header_.size() + 8 + (grid.transform_name_end - grid.descriptor_begin);
+  MemoryBuffer buffer(bytes, /*blosc_grid=*/blosc_only, tree_begin);
   try {
     std::istream is(&buffer);
     is.exceptions(std::ios::failbit | std::ios::badbit);
@@ -344,7 +372,7 @@ openvdb::GridBase::Ptr VdbArchive::read_grid(const Grid& grid) const {
     if (!grids || grids->size() != 1 || !(*grids)[0]) throw std::runtime_error("no grid in its bytes");
     return (*grids)[0];
   } catch (const std::exception& e) {
-    const std::string why = buffer.refused() ? "a Blosc chunk claims to be stored uncompressed" : one_line(e.what());
+    const std::string why = buffer.refused().empty() ? one_line(e.what()) : buffer.refused();
     throw InputError(
         fmt::format("{}: grid '{}' cannot be read (truncated or damaged file?): {}", path_, one_line(grid.name, 60), why));
   }

@@ -31,6 +31,7 @@ class VdbArchive {
     std::uint64_t active_voxels = 0;  ///< from the grid's `file_voxel_count` metadata, 0 if absent
     std::uint32_t compression = 0;    ///< OpenVDB's per-grid compression flags
     std::uint64_t descriptor_begin = 0, grid_begin = 0, grid_end = 0;
+    std::uint64_t transform_name_end = 0;  ///< the tree follows the transform's map data
   };
 
   /// Opens and checks the file. Throws InputError "<path>: <why>" when it is

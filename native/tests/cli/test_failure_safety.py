@@ -80,8 +80,12 @@ def test_killed_while_writing_leaves_the_previous_file_whole(previous):
     before = listing(out.parent)
     proc = start_table1_1(out)
     temporary = out.parent / ("%s.tmp-%d" % (out.name, proc.pid))
-    # Kill once the temporary file has some bytes: the write is under way.
-    kill_when(proc, lambda: temporary.exists() and temporary.stat().st_size > 0)
+    def writing():  # the temporary file has some bytes: the write is under way
+        try:
+            return temporary.stat().st_size > 0
+        except FileNotFoundError:
+            return False
+    kill_when(proc, writing)
     expect_intact(out, info, grids)
     # SIGKILL gives no chance to clean up: the only thing left is the killed
     # process's own temporary file (nothing else, and never the target).
