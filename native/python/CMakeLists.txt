@@ -10,6 +10,7 @@ pybind11_add_module(_pencilvox
   py_canvas.cpp
   py_drawing.cpp
   py_files.cpp
+  py_preview.cpp
 )
 target_link_libraries(_pencilvox PRIVATE pencilvox_io)
 # OpenVDB inside a module with hidden visibility crashes in

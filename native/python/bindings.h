@@ -11,5 +11,6 @@ void bind_accessibility(pybind11::module_& m);
 void bind_canvas(pybind11::module_& m);
 void bind_drawing(pybind11::module_& m);
 void bind_files(pybind11::module_& m);
+void bind_preview(pybind11::module_& m);
 
 }  // namespace pencilvox::python

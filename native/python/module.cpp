@@ -27,4 +27,5 @@ PYBIND11_MODULE(_pencilvox, m) {
   pencilvox::python::bind_canvas(m);
   pencilvox::python::bind_drawing(m);
   pencilvox::python::bind_files(m);
+  pencilvox::python::bind_preview(m);
 }
