@@ -1,0 +1,165 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""A bake as a job a worker thread runs.  No bpy.
+
+The solver calls (draw, continue_drawing, write_vdb, write_pigment_vdb)
+release the GIL in C++, so Blender's main thread stays free while a job runs;
+the modal operator polls ``status()`` on a timer and calls ``cancel()`` on
+Esc.  Nothing here touches bpy: the operator reloads the volumes on the main
+thread when the job is done.
+
+Files (DESIGN 7), all in one cache folder and written only when a bake
+succeeds (each atomically, by the solver):
+* ``canvas.vdb``: the whole canvas (paper and pigment grids, the document in
+  its metadata).  The paper volume object shows it; the next bake continues
+  from it when the canvas is not in memory (Blender restarted).
+* ``pigment.vdb``: the pigment grids only, small: the pigment volume object.
+
+A cancelled or failed bake leaves both files as they were and drops the
+in-memory canvas it was continuing (continue_drawing works in place), so the
+next bake starts again from ``canvas.vdb``: the previous result is kept.
+"""
+import os
+import threading
+import time
+
+from . import drawing_doc
+
+CANVAS_FILE = "canvas.vdb"
+PIGMENT_FILE = "pigment.vdb"
+
+# Canvases kept alive between bakes, by canvas path (DESIGN 7: interactive
+# drawing keeps the Canvas in the module).
+_CANVASES = {}
+
+
+def cached_canvas(canvas_path):
+    return _CANVASES.get(os.path.abspath(canvas_path))
+
+
+def forget_canvas(canvas_path=None):
+    if canvas_path is None:
+        _CANVASES.clear()
+    else:
+        _CANVASES.pop(os.path.abspath(canvas_path), None)
+
+
+def canvas_paths(cache_dir):
+    return os.path.join(cache_dir, CANVAS_FILE), os.path.join(cache_dir, PIGMENT_FILE)
+
+
+def baked_document(pv, cache_dir):
+    """The document of the canvas in ``cache_dir`` (memory first, then the file), or None."""
+    canvas_path, _ = canvas_paths(cache_dir)
+    d = cached_canvas(canvas_path)
+    if d is not None:
+        return drawing_doc.json.loads(d.document)
+    if not os.path.isfile(canvas_path):
+        return None
+    try:
+        d = pv.read_vdb(canvas_path)
+    except Exception:   # unreadable: draw again from scratch
+        return None
+    _CANVASES[os.path.abspath(canvas_path)] = d
+    return drawing_doc.json.loads(d.document)
+
+
+class BakeJob:
+    """Carry out a BakePlan into ``cache_dir``; run() in a worker thread."""
+
+    def __init__(self, pv, plan, cache_dir, max_memory_gib=16.0):
+        self.pv = pv
+        self.plan = plan
+        self.cache_dir = cache_dir
+        self.canvas_path, self.pigment_path = canvas_paths(cache_dir)
+        self.max_memory_gib = float(max_memory_gib)
+        self.progress = pv.Progress()
+        self.stage = "waiting"
+        self.error = None
+        self.cancelled = False
+        self.finished = False
+        self.paper_rewritten = False
+        self.document = None          # the canvas's document after success (JSON text)
+        self.seconds = 0.0
+        self._thread = None
+        self._lock = threading.Lock()
+
+    # -- main thread ------------------------------------------------------
+    def start(self):
+        self._thread = threading.Thread(target=self.run, name="pencilvox-bake", daemon=True)
+        self._thread.start()
+
+    def cancel(self):
+        self.progress.cancel()
+
+    def is_alive(self):
+        return self._thread is not None and self._thread.is_alive()
+
+    def wait(self, timeout=None):
+        if self._thread is not None:
+            self._thread.join(timeout)
+        return not self.is_alive()
+
+    def status(self):
+        """(stage, fraction in [0, 1] of the whole job, a line for the status bar)."""
+        f = float(self.progress.fraction)
+        stage = self.stage
+        n = self.plan.new_operations if self.plan else 0
+        if stage == "paper":
+            return stage, 0.3 * f, "making the paper %d %%" % int(100 * f)
+        if stage == "strokes":
+            done = min(n, int(round(f * n)))
+            base = 0.3 if self.plan.kind == "full" else 0.0
+            return stage, base + (0.9 - base) * f, "stroke %d / %d" % (done, n)
+        if stage == "writing":
+            return stage, 0.95, "writing the canvas"
+        if stage == "reading":
+            return stage, 0.0, "reading the saved canvas"
+        return stage, 1.0 if self.finished else 0.0, stage
+
+    # -- worker thread ------------------------------------------------------
+    def run(self):
+        pv, plan = self.pv, self.plan
+        t0 = time.monotonic()
+        d = None
+        try:
+            os.makedirs(self.cache_dir, exist_ok=True)
+            if plan.kind == "full":
+                forget_canvas(self.canvas_path)
+                self.stage = "paper"
+                d = pv.draw(drawing_doc.dumps(drawing_doc.paper_only(plan.document)), self.progress,
+                            self.max_memory_gib)
+                self.paper_rewritten = True
+                ops_doc = dict(plan.document)
+                ops_doc.pop("paper", None)   # the canvas has it; continue_drawing checks equality otherwise
+                if ops_doc.get("operations"):
+                    self.stage = "strokes"
+                    pv.continue_drawing(d, drawing_doc.dumps(ops_doc), self.progress)
+            elif plan.kind == "continue":
+                d = cached_canvas(self.canvas_path)
+                forget_canvas(self.canvas_path)      # modified in place: not valid until done
+                if d is None:
+                    self.stage = "reading"
+                    d = pv.read_vdb(self.canvas_path)
+                self.stage = "strokes"
+                pv.continue_drawing(d, drawing_doc.dumps(plan.document), self.progress)
+            else:
+                self.finished = True
+                return
+            if self.progress.cancelled:
+                raise pv.Cancelled("cancelled")
+            self.stage = "writing"
+            pv.write_vdb(d, self.canvas_path)
+            pv.write_pigment_vdb(d, self.pigment_path)
+            self.document = d.document
+            _CANVASES[os.path.abspath(self.canvas_path)] = d
+            self.stage = "done"
+        except pv.Cancelled:
+            self.cancelled = True
+            self.stage = "cancelled"
+        except Exception as exc:  # reported by the operator on the main thread
+            self.error = "%s: %s" % (type(exc).__name__, exc) if not isinstance(exc, ValueError) \
+                else str(exc)
+            self.stage = "failed"
+        finally:
+            self.seconds = time.monotonic() - t0
+            self.finished = True
