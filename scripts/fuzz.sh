@@ -22,7 +22,7 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     -DPENCILVOX_FUZZ=ON -DPENCILVOX_BUILD_TESTS=OFF -DPENCILVOX_BUILD_BENCH=OFF -DPENCILVOX_BUILD_PYTHON=OFF \
     -DPython3_EXECUTABLE=/usr/bin/python3
 fi
-cmake --build "$BUILD_DIR" --parallel "$(nproc)" --target "${TARGETS[@]/#/fuzz_}"
+cmake --build "$BUILD_DIR" --parallel "${JOBS:-$(nproc)}" --target "${TARGETS[@]/#/fuzz_}"
 
 # OpenVDB's own leaks when a damaged tree fails to read are known (see the file).
 export LSAN_OPTIONS="suppressions=$PWD/native/fuzz/lsan_suppressions.txt:print_suppressions=0"

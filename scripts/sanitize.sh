@@ -16,7 +16,7 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="-fsanitize-ignorelist=$PWD/native/fuzz/sanitizer_ignorelist.txt" \
     -DPENCILVOX_BUILD_PYTHON=OFF -DPENCILVOX_BUILD_BENCH=OFF -DPython3_EXECUTABLE=/usr/bin/python3
 fi
-cmake --build "$BUILD_DIR" --parallel "$(nproc)" --target \
+cmake --build "$BUILD_DIR" --parallel "${JOBS:-$(nproc)}" --target \
   pencilvox_tests pencilvox_io_tests fuzz_document_replay fuzz_vdb_reader_replay
 # OpenVDB's own leaks when a damaged tree fails to read are known (see the file).
 export LSAN_OPTIONS="suppressions=$PWD/native/fuzz/lsan_suppressions.txt:print_suppressions=0"
