@@ -33,9 +33,11 @@ for target in "${TARGETS[@]}"; do
     document) corpus=document; extra=(-dict=native/fuzz/document.dict) ;;
     # OpenVDB leaks the nodes of a damaged tree it fails to read (~270 KB each
     # time; native/fuzz/lsan_suppressions.txt): in one process they add up to
-    # the RSS limit within minutes, so this target runs in fork mode, whose
-    # short-lived children give the memory back.
-    vdb_reader) corpus=vdb; extra=(-fork=1) ;;
+    # the RSS limit within minutes, so a long run goes in fork mode, whose
+    # short-lived children give the memory back. Fork mode's start-up costs
+    # most of a short run, though (CI's 60 s: 74 inputs forked against 2000
+    # in one process, which peaked at 616 MB), so up to 90 s stays in one.
+    vdb_reader) corpus=vdb; extra=(); [ "$SECONDS_PER_TARGET" -gt 90 ] && extra=(-fork=1) ;;
     *) echo "fuzz.sh: unknown target '$target' (document, vdb_reader)" >&2; exit 2 ;;
   esac
   work="$BUILD_DIR/fuzz-corpus/$corpus"
