@@ -270,21 +270,26 @@ def _group_node(nodes, ng, name, loc):
 
 
 def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
-                          paper_density=transfer.SOLID_DENSITY,
-                          pigment_strength=1.0, anisotropy=transfer.ANISOTROPY,
-                          solid_threshold=None, ramp_start=transfer.RAMP_START,
-                          ramp_width=transfer.RAMP_WIDTH,
-                          loose_density=transfer.LOOSE_DENSITY, has_pigment=True):
+                          paper_density=None, pigment_strength=1.0,
+                          anisotropy=transfer.ANISOTROPY, solid_threshold=None,
+                          ramp_start=None, ramp_width=None, loose_density=None,
+                          has_pigment=True):
     """A new material "<name> Pencilvox" for a canvas of voxel size ``voxel_size_m``.
 
-    ``paper``: a preset name of transfer.PAPER_PRESETS or a linear RGB triple;
-    ``paper_density``: Solid Density (optical depth per voxel of solid paper);
+    ``paper``: a look of transfer.PAPER_LOOKS (core/paper_looks.json: color and
+    transfer function) or a linear RGB triple (the white look's transfer
+    function in that color); ``paper_density`` (Solid Density), ``ramp_start``,
+    ``ramp_width``, ``loose_density``: None takes the look's value;
     ``solid_threshold``: the file's pencilvox_solid_threshold (None: 0.5).
     """
-    paper_rgb = transfer.paper_preset(paper) if isinstance(paper, str) else \
-        tuple(float(c) for c in paper)
+    look = transfer.paper_look(paper if isinstance(paper, str) else transfer.DEFAULT_PAPER)
+    paper_rgb = look.color if isinstance(paper, str) else tuple(float(c) for c in paper)
     if len(paper_rgb) != 3:
         raise ValueError("paper color must be 3 numbers, got %r" % (paper,))
+    paper_density = look.solid_density if paper_density is None else paper_density
+    ramp_start = look.ramp_start if ramp_start is None else ramp_start
+    ramp_width = look.ramp_width if ramp_width is None else ramp_width
+    loose_density = look.loose_density if loose_density is None else loose_density
     inv_vs = optics.per_voxel_to_density(1.0, voxel_size_m)  # 1 / vs, checks vs > 0
     threshold = transfer.DEFAULT_SOLID_THRESHOLD if solid_threshold is None \
         else float(solid_threshold)
@@ -292,6 +297,7 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     mat = bpy.data.materials.new(name + " Pencilvox")
     mat["pencilvox_material"] = 1
     mat["pencilvox_paper_rgb"] = list(paper_rgb)
+    mat["pencilvox_paper_look"] = look.name if isinstance(paper, str) else "custom"
     # The ramp makes a surface sharper than a voxel: march it in half voxels.
     mat.cycles.volume_step_rate = transfer.VOLUME_STEP_RATE
     mat.use_nodes = True

@@ -37,9 +37,9 @@ Runner add_preview_command(CLI::App& app, GlobalOptions& global) {
   sub->add_option("file", opt->file, ".vdb canvas")->required();
   sub->add_option("-o,--output", opt->output, "image (.png or .exr)")->required();
   sub->add_option("--size", opt->size, "image size WxH (default: one pixel per column)");
-  sub->add_option("--paper", opt->preview.paper, "paper look: white, brown, washi")->capture_default_str();
+  sub->add_option("--paper", opt->preview.paper, "paper look: white, brown, washi (addon/pencilvox/core/paper_looks.json)")->capture_default_str();
   sub->add_option("--light-elevation", opt->preview.light_elevation_deg, "sun elevation, degrees")->capture_default_str();
-  sub->add_option("--light-azimuth", opt->preview.light_azimuth_deg, "sun azimuth, degrees (0 = +y, 90 = +x)")
+  sub->add_option("--light-azimuth", opt->preview.light_azimuth_deg, "sun azimuth, degrees counter-clockwise from +x (90 = from the far edge; 135, the default, from the upper left, as in the Cycles presets)")
       ->capture_default_str();
   return [opt, &global] {
     check_output_path(opt->output);

@@ -2,6 +2,7 @@
 #include "core/preview.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -15,32 +16,9 @@ namespace pencilvox {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-constexpr float kSun = 1.0f;      // sun irradiance (arbitrary units; the exposure normalises)
-constexpr float kAmbient = 0.35f; // sky light, relative to the sun
-constexpr float kShadowLight = 0.55f;  // share of the sun that still reaches shadowed relief (penumbra, bounces)
-constexpr float kWhite = 0.92f;   // bare white paper maps to this linear value
-
-const std::vector<PaperLook>& looks() {
-  // Linear albedos: white drawing paper, brown kraft-like paper, warm washi.
-  static const std::vector<PaperLook> l = {
-      {"white", {0.92f, 0.91f, 0.88f}, 3.f},
-      {"brown", {0.45f, 0.30f, 0.17f}, 3.f},
-      {"washi", {0.88f, 0.84f, 0.72f}, 2.f},
-  };
-  return l;
-}
-
-struct Light {
-  float sin_elevation, tan_elevation;
-  float dx, dy;  // horizontal unit step toward the sun
-};
-
-/// The paper transfer function: occupancy to scattering, a smooth step
-/// around the solid threshold so the surface reads as a surface.
-float paper_ramp(float occupancy) {
-  const float t = std::clamp((occupancy - 0.3f) / 0.4f, 0.f, 1.f);
-  return t * t * (3.f - 2.f * t);
-}
+// A stack whose transmittance is below this hides what lies below: light
+// that reaches a layer under it and comes back is dimmed by t^2 < 1e-3.
+constexpr float kOpaque = 0.0316f;
 
 /// Reflectance and transmittance of one Kubelka-Munk layer of unit
 /// thickness (DESIGN 5): a = 1 + K/S, b = sqrt(a^2 - 1),
@@ -51,169 +29,180 @@ struct Layer {
 Layer km_layer(float k, float s) {
   if (s < 1e-6f) return {0.f, std::exp(-k)};
   if (k < 1e-6f * s) return {s / (1.f + s), 1.f / (1.f + s)};  // the limit b -> 0
-  const float a = 1.f + k / s, b = std::sqrt(a * a - 1.f);
-  const float e = std::exp(b * s), sh = 0.5f * (e - 1.f / e), ch = 0.5f * (e + 1.f / e);
-  const float c = a * sh + b * ch;
-  return {sh / c, b / c};
+  const float a = 1.f + k / s, b = std::sqrt(a * a - 1.f), x = b * s;
+  if (x > 20.f) {  // sinh = cosh = e^x / 2 to float precision; e^x would overflow for dark pigment
+    const float d = 1.f / (a + b);
+    return {d, 2.f * b * std::exp(-x) * d};
+  }
+  const float e = std::exp(x), sh = 0.5f * (e - 1.f / e), ch = 0.5f * (e + 1.f / e);
+  const float c = 1.f / (a * sh + b * ch);
+  return {sh * c, b * c};
 }
 
-/// A stack of layers seen from above: reflectance from above and below and
-/// transmittance, so layers can be added underneath one at a time.
-struct Stack {
-  float r = 0.f, r_below = 0.f, t = 1.f;
-  void add_below(const Layer& l) {
-    const float d = 1.f / (1.f - r_below * l.r);
-    r = r + t * t * l.r * d;
-    r_below = l.r + l.t * l.t * r_below * d;
-    t = t * l.t * d;
-  }
-};
-
-/// Paper-only layers depend on the transfer function's value alone: tabulate.
-struct PaperTable {
-  static constexpr int kSize = 257;
-  Layer layer[3][kSize];
-  PaperTable(const PaperLook& look) {
-    const float albedo[3] = {look.color.r, look.color.g, look.color.b};
-    for (int ch = 0; ch < 3; ++ch) {
-      const float a = std::clamp(albedo[ch], 0.001f, 0.999f);
-      const float k_over_s = (1.f - a) * (1.f - a) / (2.f * a);
-      for (int n = 0; n < kSize; ++n) {
-        const float s = look.density * float(n) / (kSize - 1);
-        layer[ch][n] = km_layer(k_over_s * s, s);
+/// The paper's optics by occupancy, for one look and solid threshold: the
+/// Kubelka-Munk S and K of a voxel of paper (to mix with pigment) and the
+/// layer it makes on its own (paper-only voxels are a table look-up).
+struct PaperOptics {
+  static constexpr int kBins = 1024;  // occupancy steps of 1/1023
+  float s[kBins];
+  float k[3][kBins];
+  Layer layer[kBins][3];
+  PaperOptics(const PaperLook& look, float threshold) {
+    const float ratio[3] = {km_ratio(look.color.r), km_ratio(look.color.g), km_ratio(look.color.b)};
+    for (int n = 0; n < kBins; ++n) {
+      const float occupancy = float(n) / (kBins - 1);
+      s[n] = 0.75f * look.optical_depth(occupancy, threshold);  // S = 3/4 sigma_s
+      for (int ch = 0; ch < 3; ++ch) {
+        k[ch][n] = ratio[ch] * s[n];  // K / S of the look's color
+        layer[n][ch] = km_layer(k[ch][n], s[n]);
       }
     }
   }
-  int index(float ramp) const { return static_cast<int>(ramp * (kSize - 1) + 0.5f); }
+  static int bin(float occupancy) {
+    return std::clamp(static_cast<int>(occupancy * (kBins - 1) + 0.5f), 0, kBins - 1);
+  }
 };
 
-/// Kubelka-Munk reflectance of one column, linear RGB: pigment voxels are
-/// layers of K = pigment_k and S = pigment_s (one voxel the unit thickness)
-/// over and among the paper's layers.
-void column_reflectance(const Canvas& c, int i, int j, const PaperLook& look, const PaperTable& table, float out[3]) {
-  const int depth = c.paper_depth();
-  const float* pulp = c.pulp_data() + c.paper_index(i, j, 0);
-  const float* talc = c.talc_data() + c.paper_index(i, j, 0);
-  const Canvas::PigmentColumn pig = c.pigment_column(i, j);
+/// Kubelka-Munk reflectance of one column, linear RGB, layers added from the
+/// top down: pigment voxels are layers of K = pigment_k and S = pigment_s
+/// (one voxel the unit thickness) mixed with the paper of that voxel.
+template <bool kPigment>
+inline void column_reflectance(const float* pulp, const float* talc, int depth, const Canvas::PigmentColumn& pig,
+                               const PaperOptics& po, float out[3]) {
   int top = depth - 1;
-  if (pig.amount)
+  if (kPigment && pig.amount)
     for (int k = pig.size_z - 1; k >= depth; --k)
       if (pig.amount[k] > 0.f) {
         top = k;
         break;
       }
-  const float albedo[3] = {look.color.r, look.color.g, look.color.b};
-  Stack stack[3];
+  float r[3] = {0.f, 0.f, 0.f}, r_below[3] = {0.f, 0.f, 0.f}, t[3] = {1.f, 1.f, 1.f};
   for (int k = top; k >= 0; --k) {
-    const float ramp = k < depth ? paper_ramp(pulp[k] + talc[k]) : 0.f;
-    const bool pigment = pig.amount && pig.amount[k] > 0.f;
-    if (!pigment && ramp <= 0.f) continue;
-    for (int ch = 0; ch < 3; ++ch) {
-      if (!pigment) {
-        stack[ch].add_below(table.layer[ch][table.index(ramp)]);
-        continue;
-      }
-      const float a = std::clamp(albedo[ch], 0.001f, 0.999f);
-      const float paper_s = look.density * ramp;
-      const float paper_k = paper_s * (1.f - a) * (1.f - a) / (2.f * a);
-      stack[ch].add_below(km_layer(paper_k + pig.k[3 * k + ch], paper_s + pig.s[3 * k + ch]));
+    const int b = k < depth ? PaperOptics::bin(pulp[k] + talc[k]) : 0;
+    const bool pigment = kPigment && pig.amount && k < pig.size_z && pig.amount[k] > 0.f;
+    Layer l[3];
+    if (pigment) {
+      for (int ch = 0; ch < 3; ++ch) l[ch] = km_layer(po.k[ch][b] + pig.k[3 * k + ch], po.s[b] + pig.s[3 * k + ch]);
+    } else {
+      if (b == 0) continue;  // air
+      l[0] = po.layer[b][0], l[1] = po.layer[b][1], l[2] = po.layer[b][2];
     }
-    if (stack[0].t < 1e-3f && stack[1].t < 1e-3f && stack[2].t < 1e-3f) break;  // nothing below shows
+    // Stacking (DESIGN 5): R = R1 + T1^2 R2 / (1 - R1 R2), seen from above;
+    // r_below is the stack's reflectance from below, to add the next layer.
+    // One division for the three channels' 1 / (1 - R1 R2).
+    const float q0 = 1.f - r_below[0] * l[0].r, q1 = 1.f - r_below[1] * l[1].r, q2 = 1.f - r_below[2] * l[2].r;
+    const float inv = 1.f / (q0 * q1 * q2);
+    const float d[3] = {q1 * q2 * inv, q0 * q2 * inv, q0 * q1 * inv};
+    for (int ch = 0; ch < 3; ++ch) {
+      r[ch] += t[ch] * t[ch] * l[ch].r * d[ch];
+      r_below[ch] = l[ch].r + l[ch].t * l[ch].t * r_below[ch] * d[ch];
+      t[ch] *= l[ch].t * d[ch];
+    }
+    if (t[0] < kOpaque && t[1] < kOpaque && t[2] < kOpaque) break;  // nothing below shows
   }
-  for (int ch = 0; ch < 3; ++ch) out[ch] = stack[ch].r;
+  out[0] = r[0], out[1] = r[1], out[2] = r[2];
 }
 
 }  // namespace
 
-const PaperLook* find_paper_look(const std::string& name) {
-  for (const auto& l : looks())
-    if (l.name == name) return &l;
-  return nullptr;
-}
-
-std::vector<std::string> paper_look_names() {
-  std::vector<std::string> names;
-  for (const auto& l : looks()) names.push_back(l.name);
-  return names;
-}
-
 PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   const PaperLook* look = find_paper_look(o.paper);
-  if (!look) throw InputError(fmt::format("--paper: unknown paper look '{}' (known: white, brown, washi)", o.paper));
+  if (!look) throw InputError(fmt::format("--paper: unknown paper look '{}' (known: {})", o.paper,
+                                          fmt::join(paper_look_names(), ", ")));
   if (!(o.light_elevation_deg > 0.f && o.light_elevation_deg <= 90.f))
     throw InputError(fmt::format("--light-elevation: must be in (0, 90], got {}", o.light_elevation_deg));
-  if (!std::isfinite(o.light_azimuth_deg))
-    throw InputError("--light-azimuth: must be finite");
+  if (!std::isfinite(o.light_azimuth_deg)) throw InputError("--light-azimuth: must be finite");
   if (o.width < 0 || o.height < 0 || o.width > 32768 || o.height > 32768)
     throw InputError(fmt::format("--size: must be within 32768 x 32768, got {} x {}", o.width, o.height));
-  const int nx = c.size_x(), ny = c.size_y();
+  const int nx = c.size_x(), ny = c.size_y(), depth = c.paper_depth();
   const int width = o.width > 0 ? o.width : nx, height = o.height > 0 ? o.height : ny;
 
-  Light light{};
+  // The sun: direction as in the add-on's framing.sun_direction.
   const float elevation = o.light_elevation_deg * kPi / 180.f, azimuth = o.light_azimuth_deg * kPi / 180.f;
-  light.sin_elevation = std::sin(elevation);
-  light.tan_elevation = std::tan(elevation);
-  light.dx = std::sin(azimuth);
-  light.dy = std::cos(azimuth);
+  const float sin_el = std::sin(elevation), tan_el = std::tan(elevation);
+  const float dx = std::cos(azimuth), dy = std::sin(azimuth);
+  // Exposure: a lit column shows its reflectance (a calibrated scan).
+  const float exposure = 1.f / (sin_el + PreviewLight::kAmbient);
+  const float lit = (sin_el + PreviewLight::kAmbient) * exposure;
+  const float shaded = (sin_el * PreviewLight::kShadowLight + PreviewLight::kAmbient) * exposure;
 
-  // Exposure: solid white paper under the full sun reads as white.
-  const PaperTable table(*look);
-  const float white_reflectance = [&] {
-    PaperLook unit = *look;
-    unit.color = {1.f, 1.f, 1.f};
-    const PaperTable unit_table(unit);
-    Stack s;
-    for (int k = 0; k < std::max(1, c.paper_depth()); ++k) s.add_below(unit_table.layer[0][PaperTable::kSize - 1]);
-    return s.r;
-  }();
-  const float full_light = kSun * light.sin_elevation + kAmbient;
-  const float exposure = kWhite / std::max(white_reflectance * full_light, 1e-6f);
+  const PaperOptics optics(*look, c.solid_threshold());
+  const std::uint16_t* h = c.height_data();
+  const float tallest = nx && ny ? *std::max_element(h, h + std::size_t(nx) * ny) : 0.f;
+  const int reach = std::min(64, static_cast<int>(std::ceil(c.size_z() / std::max(tan_el, 1e-3f))));
+  const float* pulp = c.pulp_data();
+  const float* talc = c.talc_data();
 
-  // Relief shadows: the height the sun clears above each column; a column
-  // whose top lies below it gets only part of the sun.
-  const int reach = std::min(64, static_cast<int>(std::ceil(c.size_z() / std::max(light.tan_elevation, 1e-3f))));
-  const float tallest = *std::max_element(c.height_data(), c.height_data() + std::size_t(nx) * ny);
-  std::vector<float> column_rgb(std::size_t(nx) * ny * 3);
-  tbb::parallel_for(tbb::blocked_range<int>(0, ny, 4), [&](const tbb::blocked_range<int>& rows) {
-    for (int j = rows.begin(); j < rows.end(); ++j)
-      for (int i = 0; i < nx; ++i) {
-        float shadow = -1.f;
-        const float own = c.height(i, j);
-        for (int step = 1; step <= reach; ++step) {
-          if (own + step * light.tan_elevation > tallest) break;  // no column further on can shade it
-          const int si = static_cast<int>(std::floor(i + 0.5f + light.dx * step));
-          const int sj = static_cast<int>(std::floor(j + 0.5f + light.dy * step));
-          if (!c.contains(si, sj)) break;
-          shadow = std::max(shadow, c.height(si, sj) - step * light.tan_elevation);
-        }
-        const float sun_share = c.height(i, j) >= shadow ? 1.f : kShadowLight;
-        const float light_here = (kSun * sun_share * light.sin_elevation + kAmbient) * exposure;
-        float* px = column_rgb.data() + (std::size_t(j) * nx + i) * 3;
-        column_reflectance(c, i, j, *look, table, px);
-        for (int ch = 0; ch < 3; ++ch) px[ch] *= light_here;
-      }
-  });
+  // Relief shadows: a column whose top lies below the line to the sun over
+  // the columns toward it gets only part of the sun. Step n toward the sun
+  // lands on column (i, j) + (di, dj)[n] (the offsets do not depend on i, j)
+  // and shades when its height exceeds own + rise[n], i.e. (heights are
+  // integers) when height - own > floor(rise[n]). A column of height `own`
+  // needs only the steps whose line stays below the tallest column.
+  struct Step {
+    int di, dj, rise;
+  };
+  std::vector<Step> steps;
+  for (int step = 1; step <= reach; ++step)
+    steps.push_back({static_cast<int>(std::floor(0.5f + dx * step)), static_cast<int>(std::floor(0.5f + dy * step)),
+                     static_cast<int>(std::floor(step * tan_el))});
+  std::vector<int> steps_for(std::size_t(tallest) + 1, 0);
+  for (int own = 0; own <= int(tallest); ++own)
+    for (int step = 1; step <= reach && own + step * tan_el < tallest; ++step) steps_for[own] = step;
+  auto light_at = [&](int i, int j) {
+    const int own = h[std::size_t(j) * nx + i];
+    const int n = steps_for[own];
+    for (int s = 0; s < n; ++s) {
+      const int si = i + steps[s].di, sj = j + steps[s].dj;
+      if (si < 0 || sj < 0 || si >= nx || sj >= ny) break;
+      if (int(h[std::size_t(sj) * nx + si]) - own > steps[s].rise) return shaded;
+    }
+    return lit;
+  };
 
-  // Box filter to the requested size; scanline 0 is the far edge (y = max).
   PreviewImage img;
   img.width = width;
   img.height = height;
   img.rgb.assign(std::size_t(width) * height * 3, 0.f);
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, 4), [&](const tbb::blocked_range<int>& rows) {
-    for (int row = rows.begin(); row < rows.end(); ++row) {
-      const int py = height - 1 - row;  // pixel row in sheet orientation
-      const int j0 = static_cast<int>(std::floor(double(py) * ny / height));
-      const int j1 = std::max(j0 + 1, static_cast<int>(std::floor(double(py + 1) * ny / height)));
-      for (int px = 0; px < width; ++px) {
-        const int i0 = static_cast<int>(std::floor(double(px) * nx / width));
-        const int i1 = std::max(i0 + 1, static_cast<int>(std::floor(double(px + 1) * nx / width)));
+  // One task per run of image columns: their sheet columns [i0, i1) x all j
+  // are computed into a strip (paper is stored x-major, z fastest: the strip
+  // walks memory in order), then box-filtered into the image.
+  tbb::parallel_for(tbb::blocked_range<int>(0, width, 4), [&](const tbb::blocked_range<int>& cols) {
+    std::vector<float> strip;
+    for (int px = cols.begin(); px < cols.end(); ++px) {
+      const int i0 = static_cast<int>(std::floor(double(px) * nx / width));
+      const int i1 = std::min(nx, std::max(i0 + 1, static_cast<int>(std::floor(double(px + 1) * nx / width))));
+      const int wi = i1 - i0;
+      strip.resize(std::size_t(wi) * ny * 3);
+      for (int i = i0; i < i1; ++i)
+        for (int jt = 0; jt < ny; jt += Canvas::kTile) {
+          // Pigment lives in tiles: a run of columns without one is paper only.
+          const bool tile = c.pigment_column(i, jt).amount != nullptr;
+          for (int j = jt; j < std::min(ny, jt + Canvas::kTile); ++j) {
+            const std::size_t base = c.paper_index(i, j, 0);
+            float* out = strip.data() + (std::size_t(j) * wi + (i - i0)) * 3;
+            if (tile)
+              column_reflectance<true>(pulp + base, talc + base, depth, c.pigment_column(i, j), optics, out);
+            else
+              column_reflectance<false>(pulp + base, talc + base, depth, {}, optics, out);
+            const float light = light_at(i, j);
+            out[0] *= light, out[1] *= light, out[2] *= light;
+          }
+        }
+      // Box filter; scanline 0 is the far edge (y = max).
+      for (int row = 0; row < height; ++row) {
+        const int py = height - 1 - row;
+        const int j0 = static_cast<int>(std::floor(double(py) * ny / height));
+        const int j1 = std::min(ny, std::max(j0 + 1, static_cast<int>(std::floor(double(py + 1) * ny / height))));
         float sum[3] = {0.f, 0.f, 0.f};
-        int count = 0;
-        for (int j = j0; j < std::min(j1, ny); ++j)
-          for (int i = i0; i < std::min(i1, nx); ++i, ++count)
-            for (int ch = 0; ch < 3; ++ch) sum[ch] += column_rgb[(std::size_t(j) * nx + i) * 3 + ch];
-        for (int ch = 0; ch < 3; ++ch)
-          img.rgb[(std::size_t(row) * width + px) * 3 + ch] = count ? sum[ch] / count : 0.f;
+        for (int j = j0; j < j1; ++j)
+          for (int i = 0; i < wi; ++i) {
+            const float* v = strip.data() + (std::size_t(j) * wi + i) * 3;
+            sum[0] += v[0], sum[1] += v[1], sum[2] += v[2];
+          }
+        const float inv = 1.f / float((j1 - j0) * wi);
+        float* dst = img.rgb.data() + (std::size_t(row) * width + px) * 3;
+        dst[0] = sum[0] * inv, dst[1] = sum[1] * inv, dst[2] = sum[2] * inv;
       }
     }
   });

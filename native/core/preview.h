@@ -5,37 +5,43 @@
 /// tests without Blender.
 ///
 /// Each column is a stack of Kubelka-Munk layers, one per voxel from the top
-/// down (DESIGN 5's layer and stacking formulas): paper scatters with the
-/// paper transfer function of its occupancy and absorbs for the paper colour;
+/// down (DESIGN 5's layer and stacking formulas), over a black background
+/// (the dim world under the sheet): paper scatters with the paper look's
+/// transfer function of its occupancy (core/paper_looks.h: the same numbers
+/// as the Cycles group "Pencilvox Paper") and absorbs for the look's color;
 /// pigment adds K = pigment_k and S = pigment_s (one voxel is the unit
-/// thickness, as in the add-on's material: sigma_a = K / 2, sigma_s = 4/3 S).
-/// The column's reflectance is lit by the sun, dimmed where relief along the
-/// sun's azimuth shades it, plus a sky term; the exposure makes bare white
-/// paper under the full sun read as white.
+/// thickness, as in the material: sigma_a = K / 2, sigma_s = 4/3 S).
+/// Light is single scattering from the sun plus ambient: the column's
+/// reflectance is lit by the sun, dimmed where relief along the sun's
+/// azimuth shades it, plus a sky term; the exposure makes a lit column show
+/// its reflectance, like the calibrated Cycles scan (a thick stack of white
+/// paper renders its look's color).
+///
+/// The image is the box filter of the columns' colors; every pixel is summed
+/// in a fixed order, so it does not depend on the thread count.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "core/canvas.h"
+#include "core/paper_looks.h"
 
 namespace pencilvox {
 
-struct PaperLook {
-  std::string name;
-  Rgb color;          ///< linear albedo of the paper's scattering
-  float density = 3;  ///< scattering per voxel of solid paper
-};
-
-/// "white", "brown", "washi". Nullptr when unknown.
-const PaperLook* find_paper_look(const std::string& name);
-std::vector<std::string> paper_look_names();
-
 struct PreviewOptions {
   int width = 0, height = 0;       ///< 0: one pixel per column
-  std::string paper = "white";
-  float light_elevation_deg = 35;  ///< sun above the sheet
-  float light_azimuth_deg = 135;   ///< compass angle of the sun, 0 = +y, 90 = +x
+  std::string paper = "white";     ///< a paper look of core/paper_looks.h
+  /// The Cycles scan preset's sun (add-on core/framing.py): 45 degrees high,
+  /// from the upper left of the image.
+  float light_elevation_deg = 45;  ///< sun above the sheet
+  float light_azimuth_deg = 135;   ///< counter-clockwise from +x seen from above: 0 = from +x, 90 = from +y (the far edge)
+};
+
+/// Light constants, relative to the sun's irradiance on a plane facing it.
+struct PreviewLight {
+  static constexpr float kAmbient = 0.35f;      ///< sky light
+  static constexpr float kShadowLight = 0.55f;  ///< share of the sun that still reaches shadowed relief (penumbra, bounces)
 };
 
 /// Linear RGB, row-major, scanline 0 = the sheet's far edge (y = max), like

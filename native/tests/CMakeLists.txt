@@ -8,8 +8,10 @@ add_executable(pencilvox_tests
   test_hard_inputs.cpp
   test_paper.cpp
   test_pencil.cpp
+  test_preview.cpp
 )
 target_link_libraries(pencilvox_tests PRIVATE pencilvox_core GTest::gtest_main)
+target_compile_definitions(pencilvox_tests PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(pencilvox_tests DISCOVERY_TIMEOUT 60)
 

@@ -61,11 +61,16 @@ at 10 degrees, and of examples/strokes_demo.json, scan):
   conservative and needs many): bare white paper (small, seed 3) renders
   0.93 sRGB in the scan preset at 16 bounces, 0.96 at 64 (scene_setup.py).
 
-Paper colors (PAPER_PRESETS, linear RGB = R_inf of a thick stack; the same
-values as the native preview's paper looks):
-  white drawing paper (0.92, 0.91, 0.88), sRGB ~ #f6f5f1
-  brown (kraft) paper (0.45, 0.30, 0.17), sRGB ~ #b39573
-  washi (unbleached)  (0.88, 0.84, 0.72), sRGB ~ #f1ecdd
+Paper looks (PAPER_LOOKS, from core/paper_looks.json, which the native
+preview compiles in: one definition for both).  Each is a whole transfer
+function, color = linear R_inf of a thick stack:
+  white drawing paper (0.92, 0.91, 0.88), sRGB ~ #f6f5f1, the values above
+  brown (kraft) paper (0.45, 0.30, 0.17), sRGB ~ #b39573, white's transfer
+      function in brown (the model paper's figure 12a: same volume)
+  washi (unbleached)  (0.88, 0.84, 0.72), sRGB ~ #f1ecdd, a soft ramp from
+      0.1 below the threshold over 0.4, 10 per voxel solid, 0.8 loose:
+      translucent fibers with a soft edge (figure 13: the same volume,
+      other rendering parameters)
 
 Pigment
 -------
@@ -73,6 +78,8 @@ sigma_a = K_SCALE * Strength * pigment_k / vs, sigma_s = S_SCALE * Strength *
 pigment_s / vs with K_SCALE = 0.5 and S_SCALE = 4/3 (Kubelka-Munk K = 2
 sigma_a, S = 3/4 sigma_s, one voxel as the unit thickness; optics.py).
 """
+import json
+import os
 from dataclasses import dataclass
 from typing import Dict, List, Sequence, Tuple
 
@@ -83,26 +90,66 @@ PIGMENT_GROUP = "Pencilvox Pigment"
 # Bump when the inside of a group changes: an older group in a .blend is rebuilt.
 GROUP_VERSION = 1
 
-DEFAULT_SOLID_THRESHOLD = 0.5   # docs/FILE_FORMAT.md, used when the file has none
-RAMP_START = 0.0                # the ramp starts this far above the threshold
-RAMP_WIDTH = 0.2                # ... and rises over this much occupancy
-SOLID_DENSITY = 32.0            # optical depth per voxel of solid paper
-LOOSE_DENSITY = 0.3             # optical depth per voxel per unit occupancy, everywhere
+# The paper looks and the pigment scales: one definition shared with the
+# native preview (native/core/paper_looks.h compiles the same file in).
+LOOKS_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper_looks.json")
+
+
+@dataclass(frozen=True)
+class PaperLook:
+    """A paper color transfer function (core/paper_looks.json)."""
+    name: str
+    label: str
+    description: str
+    color: Tuple[float, float, float]   # linear R_inf of a thick stack
+    ramp_start: float
+    ramp_width: float
+    solid_density: float
+    loose_density: float
+
+
+def _load_looks(path=LOOKS_FILE):
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    if data.get("format") != "pencilvox.paper_looks/1":
+        raise ValueError("%s: unknown format %r" % (path, data.get("format")))
+    looks = {}
+    for entry in data["looks"]:
+        looks[entry["name"]] = PaperLook(
+            name=entry["name"], label=entry["label"], description=entry["description"],
+            color=tuple(float(c) for c in entry["color"]),
+            ramp_start=float(entry["ramp_start"]), ramp_width=float(entry["ramp_width"]),
+            solid_density=float(entry["solid_density"]),
+            loose_density=float(entry["loose_density"]))
+    return data, looks
+
+
+_LOOKS_DATA, PAPER_LOOKS = _load_looks()
+DEFAULT_PAPER = "white"
+
+DEFAULT_SOLID_THRESHOLD = float(_LOOKS_DATA["default_solid_threshold"])  # docs/FILE_FORMAT.md
+# The white look's transfer function: the defaults of the group's inputs.
+RAMP_START = PAPER_LOOKS[DEFAULT_PAPER].ramp_start        # the ramp starts this far above the threshold
+RAMP_WIDTH = PAPER_LOOKS[DEFAULT_PAPER].ramp_width        # ... and rises over this much occupancy
+SOLID_DENSITY = PAPER_LOOKS[DEFAULT_PAPER].solid_density  # optical depth per voxel of solid paper
+LOOSE_DENSITY = PAPER_LOOKS[DEFAULT_PAPER].loose_density  # per voxel per unit occupancy, everywhere
+PIGMENT_K_SCALE = float(_LOOKS_DATA["pigment_k_scale"])   # = optics.PIGMENT_K_SCALE (checked by tests)
+PIGMENT_S_SCALE = float(_LOOKS_DATA["pigment_s_scale"])
 ANISOTROPY = 0.0
 VOLUME_STEP_RATE = 0.75         # material volume step, in voxels
 
 # Paper color = target reflectance (linear RGB) of a thick stack of the paper.
 PAPER_PRESETS: Dict[str, Tuple[float, float, float]] = {
-    "white": (0.92, 0.91, 0.88),   # white drawing paper, slightly warm
-    "brown": (0.45, 0.30, 0.17),   # kraft / brown paper
-    "washi": (0.88, 0.84, 0.72),   # unbleached Japanese paper
-}
-PAPER_LABELS = {
-    "white": ("White drawing paper", "Near-white, slightly warm"),
-    "brown": ("Brown paper", "Kraft paper"),
-    "washi": ("Washi", "Unbleached Japanese paper"),
-}
-DEFAULT_PAPER = "white"
+    name: look.color for name, look in PAPER_LOOKS.items()}
+PAPER_LABELS = {name: (look.label, look.description) for name, look in PAPER_LOOKS.items()}
+
+
+def paper_look(name: str) -> PaperLook:
+    try:
+        return PAPER_LOOKS[name]
+    except KeyError:
+        raise ValueError("unknown paper look %r (one of: %s)"
+                         % (name, ", ".join(sorted(PAPER_LOOKS))))
 
 
 def paper_preset(name: str) -> Tuple[float, float, float]:
@@ -133,6 +180,14 @@ def paper_optical_depth(occupancy: float, threshold: float = DEFAULT_SOLID_THRES
     """Scattering optical depth per voxel of paper at this occupancy (what the node group computes)."""
     lo, hi = ramp_range(threshold, start, width)
     return solid * smoothstep(occupancy, lo, hi) + loose * occupancy
+
+
+def look_optical_depth(look, occupancy: float,
+                       threshold: float = DEFAULT_SOLID_THRESHOLD) -> float:
+    """``paper_optical_depth`` with a look's transfer function (a PaperLook or its name)."""
+    look = paper_look(look) if isinstance(look, str) else look
+    return paper_optical_depth(occupancy, threshold, look.ramp_start, look.ramp_width,
+                               look.solid_density, look.loose_density)
 
 
 def paper_sigma_s(occupancy: float, voxel_size_m: float, **kw) -> float:
