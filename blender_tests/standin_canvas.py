@@ -155,7 +155,9 @@ def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3
         "pencilvox_applied_operations": 0,
     }
     grids = {"pulp": pulp, "talc": talc, "pigment": amount, "density": density,
-             "pigment_k": pk.astype(np.float32), "pigment_s": ps.astype(np.float32)}
+             "pigment_k": pk.astype(np.float32), "pigment_s": ps.astype(np.float32),
+             # A dry pencil with a medium binder: solubility 0, binder 0.5 per unit.
+             "pigment_soluble": np.zeros_like(amount), "pigment_binder": (0.5 * amount).astype(np.float32)}
     return grids, metadata
 
 
@@ -167,7 +169,7 @@ def write_canvas(path, **kwargs):
     vs_m = metadata["pencilvox_voxel_size_mm"] / 1000.0
     xform = vdb.createLinearTransform(voxelSize=vs_m)
     grids = []
-    for name in ("pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"):
+    for name in ("pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder"):
         arr = arrays[name]
         grid = vdb.Vec3SGrid() if arr.ndim == 4 else vdb.FloatGrid()
         tol = (0.0, 0.0, 0.0) if arr.ndim == 4 else 0.0

@@ -11,6 +11,9 @@ lower half, yellow in the light, brown for the stem, the creases between the
 lobes and the cast shadow. Every stroke tapers in pressure at both ends.
 
     python3 examples/pumpkin/make_pumpkin.py [-o examples/pumpkin/pumpkin.json] [--seed 11]
+
+It also writes pumpkin_watered.json: the same drawing followed by 52 wet-brush
+strokes on the red and brown areas, as in the model paper's figure 12(b).
 """
 import argparse
 import json
@@ -24,11 +27,15 @@ CENTER = (1240.0, 700.0)
 LOBES = [(-470, 200, 360), (-270, 230, 430), (0, 270, 470), (270, 230, 430), (470, 200, 360)]
 COUNTS = {"red": 304, "orange": 340, "yellow": 325, "brown": 143}
 PENCILS = {
-    "red": {"color": "#b3262a", "hardness": 0.35, "binder": 0.5},
-    "orange": {"color": "#e8701a", "hardness": 0.4, "binder": 0.5},
-    "yellow": {"color": "#f2c12e", "hardness": 0.45, "binder": 0.5},
-    "brown": {"color": "#6b3e1e", "hardness": 0.3, "binder": 0.55},
+    "red": {"color": "#b3262a", "hardness": 0.35, "binder": 0.5, "water_soluble": 0.8},
+    "orange": {"color": "#e8701a", "hardness": 0.4, "binder": 0.5, "water_soluble": 0.8},
+    "yellow": {"color": "#f2c12e", "hardness": 0.45, "binder": 0.5, "water_soluble": 0.8},
+    "brown": {"color": "#6b3e1e", "hardness": 0.3, "binder": 0.55, "water_soluble": 0.8},
 }
+# The watering of the model paper's figure 12(b): 52 wet-brush strokes of
+# width 30 on the red and brown areas, probe radius 2, basic kernel 60.
+WATER = {"tool": "water", "width": 30, "thickness": 4, "water": 0.6, "pressure": 0.5, "speed": 0.5,
+         "kernel_length": 60}
 
 
 def depth(lobe):
@@ -151,10 +158,31 @@ def strokes(rng):
     return ops
 
 
+def waterings(rng):
+    """52 wet-brush strokes: down the red, shadowed lower halves of the lobes,
+    and along the brown cast shadow."""
+    ops = []
+    for n in range(40):
+        lobe = LOBES[n % len(LOBES)]
+        while True:
+            stroke = meridian(rng, lobe, rng.uniform(-0.85, 0.85), rng.uniform(0.0, 0.3), rng.uniform(0.75, 0.95),
+                              0.5, points=6)
+            if stroke:
+                break
+        ops.append(dict(WATER, points=[p[:2] for p in stroke]))
+    for n in range(12):
+        y = CENTER[1] + 470 + rng.uniform(0, 60)
+        x0 = CENTER[0] + rng.uniform(-650, -250)
+        ops.append(dict(WATER, points=[p[:2] for p in straight(x0, y, x0 + rng.uniform(400, 700), y, 0.5, points=2)]))
+    return ops
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("-o", "--output", default=str(Path(__file__).with_name("pumpkin.json")))
     ap.add_argument("--seed", type=int, default=11)
+    ap.add_argument("--watered", default=str(Path(__file__).with_name("pumpkin_watered.json")),
+                    help="also write the pumpkin followed by its 52 waterings here")
     args = ap.parse_args()
     rng = random.Random(args.seed)
     doc = {
@@ -169,6 +197,9 @@ def main():
     for op in doc["operations"]:
         counts[op["pencil"]] = counts.get(op["pencil"], 0) + 1
     print(f"{args.output}: {len(doc['operations'])} strokes {counts}")
+    watered = dict(doc, operations=doc["operations"] + waterings(random.Random(args.seed + 1)))
+    Path(args.watered).write_text(json.dumps(watered, separators=(",", ":")) + "\n")
+    print(f"{args.watered}: the same and {len(watered['operations']) - len(doc['operations'])} waterings")
 
 
 if __name__ == "__main__":

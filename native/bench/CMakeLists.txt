@@ -11,3 +11,8 @@ add_executable(pencilvox_bench_pencil bench_pencil.cpp)
 target_link_libraries(pencilvox_bench_pencil PRIVATE pencilvox_core benchmark::benchmark)
 target_include_directories(pencilvox_bench_pencil PRIVATE ${PROJECT_SOURCE_DIR}/native)
 target_compile_definitions(pencilvox_bench_pencil PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Watering and eraser budgets on the pumpkin.
+add_executable(pencilvox_bench_watering bench_watering.cpp)
+target_link_libraries(pencilvox_bench_watering PRIVATE pencilvox_core benchmark::benchmark)
+target_include_directories(pencilvox_bench_watering PRIVATE ${PROJECT_SOURCE_DIR}/native)
+target_compile_definitions(pencilvox_bench_watering PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -18,6 +18,8 @@ add_library(pencilvox_core STATIC
   preview.cpp
   paper_presets.cpp
   stroke_lanes.cpp
+  stroke_points.cpp
+  watering.cpp
 )
 target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)
 target_link_libraries(pencilvox_core PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt)

@@ -57,34 +57,30 @@ Canvas::Tile& Canvas::tile_for_write(int i, int j) {
 PigmentVoxel Canvas::pigment(int i, int j, int k) const {
   const Tile* t = tile(i, j);
   if (!t || k < 0 || k >= t->size_z) return {};
-  const std::size_t n = t->index(i % kTile, j % kTile, k);
-  return {t->amount[n], {t->k[3 * n], t->k[3 * n + 1], t->k[3 * n + 2]},
-          {t->s[3 * n], t->s[3 * n + 1], t->s[3 * n + 2]}};
+  return t->get(t->index(i % kTile, j % kTile, k));
 }
 
 Canvas::PigmentColumn Canvas::pigment_column(int i, int j) const {
   const Tile* t = tile(i, j);
   if (!t) return {};
   const std::size_t n = t->index(i % kTile, j % kTile, 0);
-  return {t->amount.data() + n, t->k.data() + 3 * n, t->s.data() + 3 * n, t->size_z};
+  return {t->amount.data() + n, t->k.data() + 3 * n, t->s.data() + 3 * n,
+          t->soluble.data() + n, t->binder.data() + n, t->size_z};
 }
 
 void Canvas::add_pigment(int i, int j, int k, const PigmentVoxel& add) {
   if (k >= size_z()) ensure_size_z(k + 1);
   Tile& t = tile_for_write(i, j);
   const std::size_t n = t.index(i % kTile, j % kTile, k);
-  t.amount[n] += add.amount;
-  t.k[3 * n] += add.k.r, t.k[3 * n + 1] += add.k.g, t.k[3 * n + 2] += add.k.b;
-  t.s[3 * n] += add.s.r, t.s[3 * n + 1] += add.s.g, t.s[3 * n + 2] += add.s.b;
+  PigmentVoxel v = t.get(n);
+  v += add;
+  t.put(n, v);
 }
 
 void Canvas::set_pigment(int i, int j, int k, const PigmentVoxel& v) {
   if (k >= size_z()) ensure_size_z(k + 1);
   Tile& t = tile_for_write(i, j);
-  const std::size_t n = t.index(i % kTile, j % kTile, k);
-  t.amount[n] = v.amount;
-  t.k[3 * n] = v.k.r, t.k[3 * n + 1] = v.k.g, t.k[3 * n + 2] = v.k.b;
-  t.s[3 * n] = v.s.r, t.s[3 * n + 1] = v.s.g, t.s[3 * n + 2] = v.s.b;
+  t.put(t.index(i % kTile, j % kTile, k), v);
 }
 
 void Canvas::ensure_size_z(int nz) {
@@ -99,12 +95,7 @@ void Canvas::ensure_size_z(int nz) {
     for (int li = 0; li < kTile; ++li)
       for (int lj = 0; lj < kTile; ++lj)
         for (int kk = 0; kk < slot->size_z; ++kk) {
-          const std::size_t a = slot->index(li, lj, kk), b = bigger->index(li, lj, kk);
-          bigger->amount[b] = slot->amount[a];
-          for (int c = 0; c < 3; ++c) {
-            bigger->k[3 * b + c] = slot->k[3 * a + c];
-            bigger->s[3 * b + c] = slot->s[3 * a + c];
-          }
+          bigger->put(bigger->index(li, lj, kk), slot->get(slot->index(li, lj, kk)));
         }
     slot = std::move(bigger);
   }

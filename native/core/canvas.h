@@ -25,15 +25,31 @@ namespace pencilvox {
 struct Rgb {
   float r = 0.f, g = 0.f, b = 0.f;
   Rgb& operator+=(const Rgb& o) { r += o.r; g += o.g; b += o.b; return *this; }
+  Rgb& operator-=(const Rgb& o) { r -= o.r; g -= o.g; b -= o.b; return *this; }
   friend Rgb operator*(const Rgb& a, float s) { return {a.r * s, a.g * s, a.b * s}; }
   friend bool operator==(const Rgb& a, const Rgb& b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
 };
 
-/// One voxel's pigment: amount (volume fraction) and its extensive optics.
+/// One voxel's pigment: amount (volume fraction) and, extensively, its optics
+/// and the lead's medium. Extensive channels make mixing exact: moving a
+/// fraction f of a voxel moves f of every channel, and pigments of different
+/// pencils in one voxel add.
 struct PigmentVoxel {
   float amount = 0.f;
-  Rgb k;  ///< sum of amount x K
-  Rgb s;  ///< sum of amount x S
+  Rgb k;               ///< sum of amount x K
+  Rgb s;               ///< sum of amount x S
+  float soluble = 0.f; ///< sum of amount x the pencil's water solubility
+  float binder = 0.f;  ///< sum of amount x the pencil's binder
+  /// Every channel times f: a fraction of this pigment.
+  PigmentVoxel scaled(float f) const { return {amount * f, k * f, s * f, soluble * f, binder * f}; }
+  PigmentVoxel& operator+=(const PigmentVoxel& o) {
+    amount += o.amount, k += o.k, s += o.s, soluble += o.soluble, binder += o.binder;
+    return *this;
+  }
+  PigmentVoxel& operator-=(const PigmentVoxel& o) {
+    amount -= o.amount, k -= o.k, s -= o.s, soluble -= o.soluble, binder -= o.binder;
+    return *this;
+  }
 };
 
 struct CanvasShape {
@@ -84,12 +100,15 @@ class Canvas {
 
   // ---- pigment (sparse tiles) ----------------------------------------------
   PigmentVoxel pigment(int i, int j, int k) const;
-  /// One column's pigment as contiguous arrays (amount[k], k[3k + c], s[3k + c]),
-  /// or all null when nothing was ever drawn there. Valid until the canvas grows.
+  /// One column's pigment as contiguous arrays (amount[k], k[3k + c], s[3k + c],
+  /// soluble[k], binder[k]), or all null when nothing was ever drawn there.
+  /// Valid until the canvas grows.
   struct PigmentColumn {
     const float* amount = nullptr;
     const float* k = nullptr;
     const float* s = nullptr;
+    const float* soluble = nullptr;
+    const float* binder = nullptr;
     int size_z = 0;
   };
   PigmentColumn pigment_column(int i, int j) const;
@@ -137,11 +156,23 @@ class Canvas {
 /// interleaved RGB per voxel.
 struct Canvas::Tile {
   int size_z = 0;
-  std::vector<float> amount;  ///< kTile * kTile * size_z
-  std::vector<float> k, s;    ///< 3 * kTile * kTile * size_z
+  std::vector<float> amount;           ///< kTile * kTile * size_z
+  std::vector<float> k, s;             ///< 3 * kTile * kTile * size_z
+  std::vector<float> soluble, binder;  ///< kTile * kTile * size_z
   explicit Tile(int nz)
       : size_z(nz), amount(std::size_t(kTile) * kTile * nz, 0.f),
-        k(3 * amount.size(), 0.f), s(3 * amount.size(), 0.f) {}
+        k(3 * amount.size(), 0.f), s(3 * amount.size(), 0.f),
+        soluble(amount.size(), 0.f), binder(amount.size(), 0.f) {}
+  PigmentVoxel get(std::size_t n) const {
+    return {amount[n], {k[3 * n], k[3 * n + 1], k[3 * n + 2]}, {s[3 * n], s[3 * n + 1], s[3 * n + 2]},
+            soluble[n], binder[n]};
+  }
+  void put(std::size_t n, const PigmentVoxel& v) {
+    amount[n] = v.amount;
+    k[3 * n] = v.k.r, k[3 * n + 1] = v.k.g, k[3 * n + 2] = v.k.b;
+    s[3 * n] = v.s.r, s[3 * n + 1] = v.s.g, s[3 * n + 2] = v.s.b;
+    soluble[n] = v.soluble, binder[n] = v.binder;
+  }
   std::size_t index(int li, int lj, int kk) const {
     return (static_cast<std::size_t>(li) * kTile + lj) * size_z + kk;
   }
@@ -161,11 +192,8 @@ void Canvas::for_each_pigment(F&& f) const {
           if (j >= size_y()) break;
           for (int kk = 0; kk < t->size_z; ++kk) {
             const std::size_t n = t->index(li, lj, kk);
-            const float a = t->amount[n];
-            if (a == 0.f) continue;
-            PigmentVoxel v{a, {t->k[3 * n], t->k[3 * n + 1], t->k[3 * n + 2]},
-                           {t->s[3 * n], t->s[3 * n + 1], t->s[3 * n + 2]}};
-            f(i, j, kk, v);
+            if (t->amount[n] == 0.f) continue;
+            f(i, j, kk, t->get(n));
           }
         }
       }

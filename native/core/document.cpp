@@ -8,7 +8,7 @@
 namespace pencilvox {
 
 const std::vector<ToolInfo>& known_tools() {
-  static const std::vector<ToolInfo> tools = {{"pencil", true}, {"water", false}, {"eraser", true}};
+  static const std::vector<ToolInfo> tools = {{"pencil", true}, {"water", true}, {"eraser", true}};
   return tools;
 }
 
@@ -130,6 +130,7 @@ Operation read_operation(const Json& op, const std::string& path, const std::map
       fail_at(path + ".tool", fmt::format("the '{}' tool is not available in this version of Pencilvox", tool));
     Operation parsed{tool, path, op, {}};
     if (tool == "pencil") parsed.action = parse_pencil_stroke(op, path, pencils);
+    if (tool == "water") parsed.action = parse_water_stroke(op, path);
     if (tool == "eraser") parsed.action = parse_eraser(op, path);
     return parsed;
   }

@@ -17,6 +17,7 @@
 #include "core/paper_params.h"
 #include "core/pencil_stroke.h"
 #include "core/pencils.h"
+#include "core/watering.h"
 
 namespace pencilvox {
 
@@ -29,7 +30,7 @@ struct Operation {
   std::string tool;
   std::string path;
   Json spec;
-  std::variant<PencilStroke, EraserPats> action;
+  std::variant<PencilStroke, WaterStroke, EraserPats> action;
 };
 
 struct Document {

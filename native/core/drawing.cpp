@@ -56,6 +56,17 @@ std::vector<Json> apply_operations(Drawing& drawing, const Document& doc, Progre
       report["peeled"] = r.peeled;
       report["adhered"] = r.adhered;
       report["deposited"] = r.deposited;
+    } else if (const auto* water = std::get_if<WaterStroke>(&op.action)) {
+      const WaterReport r = apply_water(drawing.canvas, *water, tolerance, rng);
+      report["footprint_columns"] = r.footprint_columns;
+      report["clipped_columns"] = r.clipped_columns;
+      report["accessible_columns"] = r.accessible_columns;
+      report["source_voxels"] = r.source_voxels;
+      report["kernel_length"] = r.kernel_length;
+      report["dissolved"] = r.dissolved;
+      report["redeposited"] = r.redeposited;
+      report["lifted"] = r.lifted;
+      report["lost"] = r.lost;
     } else if (const auto* eraser = std::get_if<EraserPats>(&op.action)) {
       const EraserReport r = apply_eraser(drawing.canvas, *eraser, tolerance);
       report["pats"] = r.pats;

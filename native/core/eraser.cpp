@@ -101,7 +101,9 @@ EraserReport apply_eraser(Canvas& canvas, const EraserPats& e, float tolerance) 
           const float take = std::min(p.amount, left);
           const float rest = p.amount - take;
           const float keep = rest / p.amount;  // K and S leave with the amount
-          canvas.set_pigment(i, j, k, {rest, p.k * keep, p.s * keep});
+          PigmentVoxel kept = p.scaled(keep);
+          kept.amount = rest;
+          canvas.set_pigment(i, j, k, kept);
           // The ledger counts what the voxel actually lost, so the canvas
           // total falls by exactly `removed`.
           report.removed += double(p.amount) - double(rest);

@@ -39,15 +39,21 @@ int attach_level(const Canvas& c, int i, int j) {
 
 }  // namespace
 
-Deposit deposit(Canvas& canvas, int i, int j, float amount, const KubelkaMunk& km, Fixing fixing) {
+Deposit deposit(Canvas& canvas, int i, int j, const PigmentVoxel& lump, Fixing fixing) {
   const int rest = fixing == Fixing::Drop ? drop_level(canvas, i, j) : attach_level(canvas, i, j);
   Deposit result{rest, 0.0};
-  float left = amount;
+  if (!(lump.amount > 0.f)) return result;
+  const float per_amount = 1.f / lump.amount;
+  float left = lump.amount;
   for (int k = rest; left > 0.f; ++k) {
     const float free = std::max(0.f, 1.f - canvas.occupancy(i, j, k));
     // The last voxel takes all that is left, so no rounding crumb is dropped.
     const float put = free >= left ? left : free;
-    if (put > 0.f) canvas.add_pigment(i, j, k, {put, km.k * put, km.s * put});
+    if (put > 0.f) {
+      PigmentVoxel part = lump.scaled(put * per_amount);
+      part.amount = put;  // exactly, so the amounts placed sum to the lump's
+      canvas.add_pigment(i, j, k, part);
+    }
     result.placed += put;
     left -= put;
   }

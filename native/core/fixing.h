@@ -28,8 +28,9 @@ struct Deposit {
   double placed = 0.0;  ///< pigment added to the canvas (the amount, up to float rounding)
 };
 
-/// Deposits `amount` of a pigment with coefficients `km` in column (i, j),
-/// which must be on the sheet, and updates the column's height.
-Deposit deposit(Canvas& canvas, int i, int j, float amount, const KubelkaMunk& km, Fixing fixing);
+/// Deposits the lump (its amount with all its extensive channels) in column
+/// (i, j), which must be on the sheet, and updates the column's height. Each
+/// voxel it fills takes the lump's channels in proportion to the amount it takes.
+Deposit deposit(Canvas& canvas, int i, int j, const PigmentVoxel& lump, Fixing fixing);
 
 }  // namespace pencilvox

@@ -44,20 +44,7 @@ PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, cons
   s.width = static_cast<float>(r.number("width", 8.0, Range::half_open(0, 512)));
   const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
   s.attach = static_cast<float>(r.number("attach", 0.5, Range::closed(0, 1)));
-  if (!r.has("points")) fail_at(path, "missing field 'points'");
-  const Json& points = r.raw("points");
-  const std::string pp = r.field_path("points");
-  if (!points.is_array()) fail_at(pp, "must be an array of [x, y] or [x, y, pressure]");
-  if (points.size() < 2) fail_at(pp, fmt::format("a stroke needs at least 2 points, got {}", points.size()));
-  for (std::size_t n = 0; n < points.size(); ++n) {
-    const Json& p = points[n];
-    const std::string at = fmt::format("{}[{}]", pp, n);
-    if (!p.is_array() || p.size() < 2 || p.size() > 3) fail_at(at, "must be [x, y] or [x, y, pressure]");
-    const double x = check_number(p[0], at + "[0]", Range::closed(-1e6, 1e6));
-    const double y = check_number(p[1], at + "[1]", Range::closed(-1e6, 1e6));
-    const double q = p.size() == 3 ? check_number(p[2], at + "[2]", Range::closed(0, 1)) : pressure;
-    s.points.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(q)});
-  }
+  s.points = parse_stroke_points(r, pressure);
   r.done();
   return s;
 }
@@ -67,9 +54,11 @@ PencilReport apply_pencil(Canvas& canvas, const PencilStroke& stroke, const Penc
   const float radius = 0.5f * stroke.width;
   const float soft = softness(pencil);
   const float binder = 0.3f + 0.7f * static_cast<float>(pencil.binder);
-  const KubelkaMunk& km = pencil.km;
+  const PigmentVoxel unit = unit_pigment(pencil);
   auto fixing = [&] { return rng.uniform() < stroke.attach ? Fixing::Attach : Fixing::Drop; };
-  auto place = [&](int i, int j, float amount) { report.deposited += deposit(canvas, i, j, amount, km, fixing()).placed; };
+  auto place = [&](int i, int j, float amount) {
+    report.deposited += deposit(canvas, i, j, unit.scaled(amount), fixing()).placed;
+  };
 
   for (std::size_t seg = 0; seg + 1 < stroke.points.size(); ++seg) {
     const StrokePoint& a = stroke.points[seg];

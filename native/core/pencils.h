@@ -17,4 +17,9 @@ struct Pencil {
   double water_soluble = 0.0;  ///< 0 dry pencil .. 1 fully water-soluble
 };
 
+/// One unit amount of the pencil's pigment, with all its extensive channels.
+inline PigmentVoxel unit_pigment(const Pencil& p) {
+  return {1.f, p.km.k, p.km.s, static_cast<float>(p.water_soluble), static_cast<float>(p.binder)};
+}
+
 }  // namespace pencilvox

@@ -40,6 +40,8 @@ constexpr const char* kPigment = "pigment";
 constexpr const char* kDensity = "density";
 constexpr const char* kPigmentK = "pigment_k";
 constexpr const char* kPigmentS = "pigment_s";
+constexpr const char* kPigmentSoluble = "pigment_soluble";
+constexpr const char* kPigmentBinder = "pigment_binder";
 
 CoordBBox paper_bbox(const Canvas& c) {
   return CoordBBox(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.paper_depth() - 1));
@@ -103,14 +105,17 @@ void write_file(const openvdb::GridPtrVec& grids, const openvdb::MetaMap& meta, 
 struct PigmentGrids {
   FloatGrid::Ptr amount;
   Vec3SGrid::Ptr k, s;
+  FloatGrid::Ptr soluble, binder;
+  openvdb::GridPtrVec all() const { return {amount, k, s, soluble, binder}; }
 };
 
-/// The three pigment grids, built side by side (each walk of the tiles is
+/// The five pigment grids, built side by side (each walk of the tiles is
 /// independent); `visit` also sees every voxel, for the density grid.
 template <class F>
 PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr& xform, F&& visit) {
   PigmentGrids g{new_grid<FloatGrid>(kPigment, xform), new_grid<Vec3SGrid>(kPigmentK, xform),
-                 new_grid<Vec3SGrid>(kPigmentS, xform)};
+                 new_grid<Vec3SGrid>(kPigmentS, xform), new_grid<FloatGrid>(kPigmentSoluble, xform),
+                 new_grid<FloatGrid>(kPigmentBinder, xform)};
   tbb::parallel_invoke(
       [&] {
         auto a = g.amount->getAccessor();
@@ -130,6 +135,15 @@ PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr&
         c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
           as.setValue(Coord(i, j, k), openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
         });
+      },
+      [&] {
+        // The lead's medium, for watering; zero where a dry pencil drew.
+        auto aw = g.soluble->getAccessor();
+        auto ab = g.binder->getAccessor();
+        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+          if (v.soluble != 0.f) aw.setValue(Coord(i, j, k), v.soluble);
+          if (v.binder != 0.f) ab.setValue(Coord(i, j, k), v.binder);
+        });
       });
   return g;
 }
@@ -143,7 +157,7 @@ openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
 void write_pigment_vdb(const Drawing& drawing, const std::string& path) {
   init_openvdb();
   const PigmentGrids g = pigment_grids(drawing.canvas, canvas_transform(drawing.canvas), [](int, int, int, const PigmentVoxel&) {});
-  write_file({g.amount, g.k, g.s}, file_metadata(drawing, "pigment"), path, /*compress=*/false);
+  write_file(g.all(), file_metadata(drawing, "pigment"), path, /*compress=*/false);
 }
 
 void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
@@ -176,6 +190,8 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
   grids.push_back(density);
   grids.push_back(pigment.k);
   grids.push_back(pigment.s);
+  grids.push_back(pigment.soluble);
+  grids.push_back(pigment.binder);
   write_file(grids, file_metadata(drawing, "all"), path, /*compress=*/true);
 }
 
@@ -287,6 +303,8 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
   read_grid<FloatGrid>(file, path, kDensity, "float");  // derived; present in every file
   auto pigment_k = read_grid<Vec3SGrid>(file, path, kPigmentK, "vec3s");
   auto pigment_s = read_grid<Vec3SGrid>(file, path, kPigmentS, "vec3s");
+  auto pigment_soluble = read_grid<FloatGrid>(file, path, kPigmentSoluble, "float");
+  auto pigment_binder = read_grid<FloatGrid>(file, path, kPigmentBinder, "float");
 
   check_inside(*pulp, paper, path);
   check_inside(*talc, paper, path);
@@ -299,6 +317,8 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
 
   auto ak = pigment_k->getConstAccessor();
   auto as = pigment_s->getConstAccessor();
+  auto aw = pigment_soluble->getConstAccessor();
+  auto ab = pigment_binder->getConstAccessor();
   for (auto it = pigment->cbeginValueOn(); it; ++it) {
     const float amount = *it;
     if (!(amount >= 0.f && amount <= 1.f))
@@ -312,16 +332,28 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
       if (!std::isfinite(k[ch]) || !std::isfinite(s[ch]) || k[ch] < 0.f || s[ch] < 0.f)
         bad_file(path, fmt::format("grids 'pigment_k'/'pigment_s' have a negative or non-finite value at {}",
                                    ijk.asVec3i().str()));
-    c.set_pigment(ijk.x(), ijk.y(), ijk.z(), {amount, {k[0], k[1], k[2]}, {s[0], s[1], s[2]}});
+    const float soluble = aw.getValue(ijk), binder = ab.getValue(ijk);
+    // Both are amount x a share in [0, 1], so at most the amount (give or
+    // take the rounding of the sums that made them).
+    for (const auto& [name, value] : {std::pair{kPigmentSoluble, soluble}, std::pair{kPigmentBinder, binder}})
+      if (!(value >= 0.f && value <= amount * (1.f + 1e-4f)))
+        bad_file(path, fmt::format("grid '{}' has {} at {}, outside [0, pigment amount {}]", name, value,
+                                   ijk.asVec3i().str(), amount));
+    c.set_pigment(ijk.x(), ijk.y(), ijk.z(), {amount, {k[0], k[1], k[2]}, {s[0], s[1], s[2]}, soluble, binder});
   }
   // K and S only ever travel with pigment: optics where there is no pigment
   // would be dropped on the floor, so they are an error, not a detail.
   auto pa = pigment->getConstAccessor();
-  for (auto* g : {pigment_k.get(), pigment_s.get()})
-    for (auto it = g->cbeginValueOn(); it; ++it)
+  auto only_with_pigment = [&](const auto& g) {
+    for (auto it = g.cbeginValueOn(); it; ++it)
       if (pa.getValue(it.getCoord()) == 0.f)
-        bad_file(path, fmt::format("grid '{}' has a value at {} where there is no pigment", g->getName(),
+        bad_file(path, fmt::format("grid '{}' has a value at {} where there is no pigment", g.getName(),
                                    it.getCoord().asVec3i().str()));
+  };
+  only_with_pigment(*pigment_k);
+  only_with_pigment(*pigment_s);
+  only_with_pigment(*pigment_soluble);
+  only_with_pigment(*pigment_binder);
   c.rebuild_height();
   return std::move(*d);
 }

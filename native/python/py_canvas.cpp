@@ -30,9 +30,12 @@ py::array paper_view(py::object owner, const Canvas& c, const float* data) {
                              {f * c.size_y() * c.paper_depth(), f * c.paper_depth(), f}, data, owner));
 }
 
+/// Which pigment channel a copy holds.
+enum Channel { kAmount, kK, kS, kSoluble, kBinder };
+
 /// Pigment lives in sparse tiles (DESIGN 2, memory): these are dense copies.
-py::array_t<float> pigment_copy(const Canvas& c, int channel) {
-  const bool rgb = channel > 0;
+py::array_t<float> pigment_copy(const Canvas& c, Channel channel) {
+  const bool rgb = channel == kK || channel == kS;
   std::vector<py::ssize_t> shape = {c.size_x(), c.size_y(), c.size_z()};
   if (rgb) shape.push_back(3);
   py::array_t<float> out(shape);
@@ -41,8 +44,10 @@ py::array_t<float> pigment_copy(const Canvas& c, int channel) {
   const std::size_t stride = rgb ? 3 : 1;
   c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
     float* at = p + ((std::size_t(i) * c.size_y() + j) * c.size_z() + k) * stride;
-    if (channel == 0) *at = v.amount;
-    const Rgb& src = channel == 1 ? v.k : v.s;
+    if (channel == kAmount) *at = v.amount;
+    if (channel == kSoluble) *at = v.soluble;
+    if (channel == kBinder) *at = v.binder;
+    const Rgb& src = channel == kK ? v.k : v.s;
     if (rgb) at[0] = src.r, at[1] = src.g, at[2] = src.b;
   });
   return out;
@@ -77,10 +82,14 @@ void bind_canvas(py::module_& m) {
                                    {py::ssize_t(d.canvas.size_x()), py::ssize_t(d.canvas.size_y())},
                                    {s, s * d.canvas.size_x()}, d.canvas.height_data(), self));
       }, "height field h(x, y) = 1 + highest solid z, read-only uint16 view [x, y] (no copy)")
-      .def("pigment", [](const Drawing& d) { return pigment_copy(d.canvas, 0); },
+      .def("pigment", [](const Drawing& d) { return pigment_copy(d.canvas, kAmount); },
            "pigment amount, float32 [x, y, z] (a dense copy: pigment is stored sparsely)")
-      .def("pigment_k", [](const Drawing& d) { return pigment_copy(d.canvas, 1); }, "sum of amount x K, [x, y, z, 3] (copy)")
-      .def("pigment_s", [](const Drawing& d) { return pigment_copy(d.canvas, 2); }, "sum of amount x S, [x, y, z, 3] (copy)")
+      .def("pigment_k", [](const Drawing& d) { return pigment_copy(d.canvas, kK); }, "sum of amount x K, [x, y, z, 3] (copy)")
+      .def("pigment_s", [](const Drawing& d) { return pigment_copy(d.canvas, kS); }, "sum of amount x S, [x, y, z, 3] (copy)")
+      .def("pigment_soluble", [](const Drawing& d) { return pigment_copy(d.canvas, kSoluble); },
+           "sum of amount x the pencils' water solubility, [x, y, z] (copy)")
+      .def("pigment_binder", [](const Drawing& d) { return pigment_copy(d.canvas, kBinder); },
+           "sum of amount x the pencils' binder, [x, y, z] (copy)")
       .def("total_pigment", [](const Drawing& d) { return d.canvas.total_pigment(); })
       .def("composition", [](const Drawing& d) {
         const Composition c = measure_composition(d.canvas);

@@ -40,8 +40,8 @@ std::string error_of(const std::string& path) {
 
 Drawing drawing_with_pigment() {
   Drawing d = make_paper(pencilvox::testing::small_paper_document(4));
-  d.canvas.add_pigment(10, 20, 5, {0.25f, {0.1f, 0.2f, 0.3f}, {0.4f, 0.5f, 0.6f}});
-  d.canvas.add_pigment(255, 191, 9, {0.5f, {1.f, 2.f, 3.f}, {0.f, 0.f, 1.f}});  // above the paper: grows in z
+  d.canvas.add_pigment(10, 20, 5, {0.25f, {0.1f, 0.2f, 0.3f}, {0.4f, 0.5f, 0.6f}, 0.2f, 0.125f});
+  d.canvas.add_pigment(255, 191, 9, {0.5f, {1.f, 2.f, 3.f}, {0.f, 0.f, 1.f}, 0.f, 0.25f});  // above the paper: grows in z
   d.canvas.rebuild_height();
   return d;
 }
@@ -68,7 +68,10 @@ TEST_F(CanvasFile, RoundTripIsExact) {
     EXPECT_EQ(p.amount, q.amount);
     EXPECT_TRUE(p.k == q.k);
     EXPECT_TRUE(p.s == q.s);
+    EXPECT_EQ(p.soluble, q.soluble);
+    EXPECT_EQ(p.binder, q.binder);
   }
+  EXPECT_EQ(b.pigment(10, 20, 5).soluble, 0.2f);
   EXPECT_EQ(r.document, d.document);
   EXPECT_EQ(r.applied_operations, d.applied_operations);
   // And once more: what was read writes the same grids.
@@ -81,7 +84,9 @@ TEST_F(CanvasFile, ListsEveryGridWithItsType) {
   write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
   std::map<std::string, std::string> types;
   for (const auto& g : list_grids(path("a.vdb"))) types[g.name] = g.type;
-  EXPECT_EQ(types.size(), 6u);
+  EXPECT_EQ(types.size(), 8u);
+  EXPECT_EQ(types["pigment_soluble"], "float");
+  EXPECT_EQ(types["pigment_binder"], "float");
   EXPECT_EQ(types["pulp"], "float");
   EXPECT_EQ(types["talc"], "float");
   EXPECT_EQ(types["pigment"], "float");

@@ -15,8 +15,8 @@ FORMAT_VERSION = 1
 FORMAT = "%s/%d" % (FORMAT_NAME, FORMAT_VERSION)
 
 PAPER_GRIDS = ("pulp", "talc")
-PIGMENT_GRIDS = ("pigment", "pigment_k", "pigment_s")
-ALL_GRIDS = ("pulp", "talc", "pigment", "density", "pigment_k", "pigment_s")
+PIGMENT_GRIDS = ("pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
+ALL_GRIDS = ("pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
 
 
 class CanvasFileError(Exception):

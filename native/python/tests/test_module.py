@@ -96,7 +96,8 @@ def test_pyopenvdb_reads_the_file_as_documented(small, tmp_path):
     pv.write_vdb(small, path)
     grids, meta = vdb.readAll(path)
     by_name = {g.name: g for g in grids}
-    assert set(by_name) == {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
+    assert set(by_name) == {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble",
+                            "pigment_binder"}
     assert isinstance(by_name["pulp"], vdb.FloatGrid)
     assert isinstance(by_name["pigment_k"], vdb.Vec3SGrid)
     assert meta["pencilvox_format"] == "pencilvox.vdb/1"

@@ -117,7 +117,10 @@ DOCUMENTS = [
                                                           "points": [[1, 1], [5, 5]]}]), "defined: none"),
     ("misspelt field", stroke(presure=0.5), "operations[0]: unknown field 'presure'"),
     ("unknown tool", doc(operations=[{"tool": "brush"}]), "operations[0].tool: unknown tool 'brush'"),
-    ("tool not available yet", doc(operations=[{"tool": "water"}]), "operations[0].tool: the 'water' tool is not"),
+    ("water stroke without points", doc(operations=[{"tool": "water", "width": 30}]),
+     "operations[0]: missing field 'points'"),
+    ("water out of range", doc(operations=[{"tool": "water", "water": 2, "points": [[0, 0], [5, 5]]}]),
+     "operations[0].water: must be in [0, 1], got 2"),
     ("tool missing", doc(operations=[{"pencil": "red"}]), "operations[0]: missing field 'tool'"),
     ("tool as a number", doc(operations=[{"tool": 3}]), "operations[0].tool: must be a string"),
     # The eraser.

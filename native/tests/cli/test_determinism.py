@@ -18,7 +18,7 @@ THREADS = [1, 2, 8]
 
 def document(seed):
     """~20 pencil strokes over the small preset, a few reaching off the sheet,
-    and an eraser stroke through them."""
+    two waterings and an eraser stroke through them."""
     rng = random.Random(seed)
     ops = []
     for n in range(20):
@@ -27,10 +27,12 @@ def document(seed):
                    round(rng.uniform(0.2, 1.0), 3)] for t in (0, 0.5, 1)]
         ops.append({"tool": "pencil", "pencil": ["red", "blue", "rose"][n % 3], "width": rng.choice([3, 8, 14]),
                     "attach": round(rng.uniform(0, 1), 2), "points": points})
+    ops.append({"tool": "water", "width": 30, "kernel_length": 50, "points": [[-10, 60], [120, 90], [266, 80]]})
+    ops.append({"tool": "water", "width": 12, "water": 0.9, "points": [[200, 10], [60, 180]]})
     ops.append({"tool": "eraser", "points": [[30, 40], [200, 150]], "axes": [10, 6], "softness": 0.7})
     return {"format": "pencilvox.drawing/1", "seed": seed, "paper": {"preset": "small"},
-            "pencils": {"red": {"color": "#c0282d", "hardness": 0.3},
-                        "blue": {"color": "#2850c0", "hardness": 0.8, "binder": 0.7},
+            "pencils": {"red": {"color": "#c0282d", "hardness": 0.3, "water_soluble": 0.9},
+                        "blue": {"color": "#2850c0", "hardness": 0.8, "binder": 0.7, "water_soluble": 0.6},
                         "rose": {"pigment": "quinacridone_rose", "hardness": 0.5}},
             "operations": ops}
 
@@ -51,7 +53,8 @@ def module_arrays(path):
     import _pencilvox
     d = _pencilvox.read_vdb(str(path))
     return {"pulp": np.array(d.pulp), "talc": np.array(d.talc), "height": np.array(d.height),
-            "pigment": d.pigment(), "pigment_k": d.pigment_k(), "pigment_s": d.pigment_s()}
+            "pigment": d.pigment(), "pigment_k": d.pigment_k(), "pigment_s": d.pigment_s(),
+            "pigment_soluble": d.pigment_soluble(), "pigment_binder": d.pigment_binder()}
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +73,8 @@ def drawn(cli, tmp_path_factory):
 def test_every_grid_is_identical_for_1_2_and_8_threads(drawn):
     _, files = drawn
     reference, meta = vdb_arrays(files[1])
-    assert set(reference) == {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
+    assert set(reference) == {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble",
+                              "pigment_binder"}
     assert reference["pigment"][1] > 1000, "the strokes should leave pigment"
     for t in THREADS[1:]:
         arrays, other_meta = vdb_arrays(files[t])

@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Watering a pencil patch with a wet flat brush (DESIGN 4.4): the model's
+// behaviour and its ledger.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "core/drawing.h"
+#include "core/error.h"
+
+using namespace pencilvox;
+
+namespace {
+
+constexpr int kX0 = 40, kX1 = 150;  // the patch's extent in x
+constexpr int kY0 = 76, kY1 = 104;  // and in y; the brush covers y 75..105
+
+/// Pencil strokes across x 40..150 (the patch), one every 3 voxels in y.
+std::string patch(const std::string& pencil, int x0 = kX0, int x1 = kX1) {
+  std::string ops;
+  for (int y = kY0; y <= kY1; y += 3)
+    ops += (ops.empty() ? "" : ",") + std::string(R"({"tool": "pencil", "pencil": ")") + pencil +
+           R"(", "pressure": 0.6, "points": [[)" + std::to_string(x0) + ", " + std::to_string(y) + "], [" +
+           std::to_string(x1) + ", " + std::to_string(y + 1) + "]]}";
+  return ops;
+}
+
+std::string water(double amount = 0.6, double kernel = 40) {
+  return R"({"tool": "water", "width": 30, "thickness": 4, "water": )" + std::to_string(amount) +
+         R"(, "kernel_length": )" + std::to_string(kernel) + R"(, "points": [[30, 90], [245, 90]]})";
+}
+
+Document doc(const std::string& ops, double soluble = 0.9) {
+  return parse_document(R"({"format": "pencilvox.drawing/1", "seed": 5, "paper": {"preset": "small"},
+      "pencils": {"red": {"color": "#c0282d", "hardness": 0.3, "water_soluble": )" +
+                        std::to_string(soluble) + R"(},
+                  "r": {"k": [1, 0, 0], "s": [1, 1, 1], "water_soluble": 0.9},
+                  "g": {"k": [0, 1, 0], "s": [1, 1, 1], "water_soluble": 0.9}},
+      "operations": [)" + ops + "]}");
+}
+
+double column_pigment(const Canvas& c, int i, int j) {
+  double s = 0;
+  for (int k = 0; k < c.size_z(); ++k) s += c.pigment(i, j, k).amount;
+  return s;
+}
+
+bool in_brush(int i, int j) { return i >= 30 && i < 245 && j >= 75 && j < 105; }
+
+/// Coefficient of variation of column pigment over the patch's columns.
+double patch_cv(const Canvas& c) {
+  double sum = 0, sq = 0;
+  int n = 0;
+  for (int j = kY0 + 1; j < kY1; ++j)
+    for (int i = kX0 + 5; i < kX1 - 5; ++i) {
+      const double p = column_pigment(c, i, j);
+      sum += p, sq += p * p, ++n;
+    }
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sq / n - mean * mean)) / mean;
+}
+
+/// Pigment-weighted mean x over the brush's footprint.
+double centroid_x(const Canvas& c) {
+  double m = 0, mx = 0;
+  for (int j = 75; j < 105; ++j)
+    for (int i = 0; i < c.size_x(); ++i) {
+      const double p = column_pigment(c, i, j);
+      m += p, mx += p * (i + 0.5);
+    }
+  return mx / m;
+}
+
+}  // namespace
+
+TEST(Watering, EvensThePatchOutAndKeepsThePaper) {
+  const Drawing before = draw_document(doc(patch("red")));
+  const Drawing after = draw_document(doc(patch("red") + "," + water()));
+  const Canvas &a = before.canvas, &b = after.canvas;
+  ASSERT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), a.paper_voxel_count() * 4), 0);
+  ASSERT_EQ(std::memcmp(a.talc_data(), b.talc_data(), a.paper_voxel_count() * 4), 0);
+  const double cv_before = patch_cv(a), cv_after = patch_cv(b);
+  EXPECT_LT(cv_after, 0.8 * cv_before) << "before " << cv_before << ", after " << cv_after;
+  // Nothing moves outside the brush.
+  for (int j = 0; j < a.size_y(); ++j)
+    for (int i = 0; i < a.size_x(); ++i)
+      if (!in_brush(i, j)) ASSERT_EQ(column_pigment(a, i, j), column_pigment(b, i, j)) << i << "," << j;
+}
+
+TEST(Watering, CarriesPigmentAlongTheStrokeIntoWhitePits) {
+  const Drawing before = draw_document(doc(patch("red")));
+  const Drawing after = draw_document(doc(patch("red") + "," + water()));
+  EXPECT_GT(centroid_x(after.canvas), centroid_x(before.canvas) + 5.0);
+  int white = 0, filled = 0;
+  for (int j = kY0 + 1; j < kY1; ++j)
+    for (int i = kX0 + 10; i < kX1; ++i)
+      if (column_pigment(before.canvas, i, j) == 0.0) {
+        ++white;
+        filled += column_pigment(after.canvas, i, j) > 0.0;
+      }
+  ASSERT_GT(white, 50) << "the patch should have white pits to fill";
+  EXPECT_GT(filled, white / 2) << filled << " of " << white << " white pits took pigment";
+  // Past the patch's end, downstream, the paper was white and is tinted now.
+  double beyond = 0;
+  for (int j = 75; j < 105; ++j)
+    for (int i = kX1 + 3; i < kX1 + 30; ++i) beyond += column_pigment(after.canvas, i, j);
+  EXPECT_GT(beyond, 1.0);
+}
+
+TEST(Watering, LeavesADryPencilUntouched) {
+  const Drawing before = draw_document(doc(patch("red"), 0.0));
+  Drawing after = draw_document(doc(patch("red"), 0.0));
+  const auto reports = apply_operations(after, parse_document(R"({"format": "pencilvox.drawing/1", "operations": [)" +
+                                                              water() + "]}"));
+  EXPECT_EQ(reports.at(0)["dissolved"].get<double>(), 0.0);
+  EXPECT_GT(reports.at(0)["accessible_columns"].get<std::uint64_t>(), 1000u);
+  std::size_t n = 0;
+  before.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+    const PigmentVoxel w = after.canvas.pigment(i, j, k);
+    ASSERT_EQ(v.amount, w.amount);
+    ASSERT_TRUE(v.k == w.k && v.s == w.s);
+    ++n;
+  });
+  EXPECT_GT(n, 1000u);
+  EXPECT_EQ(before.canvas.total_pigment(), after.canvas.total_pigment());
+}
+
+TEST(Watering, MoreWaterSpreadsFurther) {
+  const Drawing damp = draw_document(doc(patch("red") + "," + water(0.2)));
+  const Drawing wet = draw_document(doc(patch("red") + "," + water(0.9)));
+  auto downstream = [](const Canvas& c) {
+    double s = 0;
+    for (int j = 75; j < 105; ++j)
+      for (int i = kX1 + 3; i < c.size_x(); ++i) s += column_pigment(c, i, j);
+    return s;
+  };
+  EXPECT_GT(downstream(wet.canvas), 1.5 * downstream(damp.canvas));
+  EXPECT_GT(centroid_x(wet.canvas), centroid_x(damp.canvas));
+}
+
+TEST(Watering, LedgerBalancesAndMatchesTheCanvas) {
+  Drawing d = draw_document(doc(patch("red")));
+  const double total = d.canvas.total_pigment();
+  const auto reports = apply_operations(
+      d, parse_document(R"({"format": "pencilvox.drawing/1", "operations": [)" + water() + "," + water(0.9, 80) + "]}"));
+  double gone = 0;
+  for (const auto& r : reports) {
+    SCOPED_TRACE(r.dump());
+    const double dissolved = r["dissolved"], redeposited = r["redeposited"], lifted = r["lifted"], lost = r["lost"];
+    EXPECT_GT(dissolved, 10.0);
+    EXPECT_GT(lifted, 0.0);
+    EXPECT_GE(lost, -1e-6 * dissolved);
+    EXPECT_NEAR(dissolved, redeposited + lifted + lost, 1e-6 * dissolved);
+    gone += lifted + lost;
+  }
+  // The second brush carries past the stroke's end (x 245): those shares are lost.
+  EXPECT_GT(reports.at(1)["lost"].get<double>(), 1.0);
+  EXPECT_NEAR(total - d.canvas.total_pigment(), gone, 1e-6 * total);
+}
+
+TEST(Watering, OpticsMoveWithThePigmentSoColorsMix) {
+  // Left half red-absorbing, right half green-absorbing, K = 1 per unit.
+  const std::string ops = patch("r", kX0, 95) + "," + patch("g", 95, kX1);
+  const Drawing before = draw_document(doc(ops));
+  const Drawing after = draw_document(doc(ops + "," + water()));
+  auto mixed = [](const Canvas& c) {
+    int n = 0;
+    c.for_each_pigment([&](int, int, int, const PigmentVoxel& v) {
+      EXPECT_NEAR(v.k.r + v.k.g, v.amount, 1e-5f * std::max(1.f, v.amount));
+      EXPECT_NEAR(v.soluble, 0.9f * v.amount, 1e-5f * std::max(1.f, v.amount));
+      n += v.k.r > 1e-4f * v.amount && v.k.g > 1e-4f * v.amount;
+    });
+    return n;
+  };
+  const int mixed_before = mixed(before.canvas), mixed_after = mixed(after.canvas);
+  EXPECT_GT(mixed_after, mixed_before + 200) << "red carried into the green";
+}
+
+TEST(Watering, SameVoxelsFromTheSameSeed) {
+  const Drawing a = draw_document(doc(patch("red") + "," + water()));
+  const Drawing b = draw_document(doc(patch("red") + "," + water()));
+  std::size_t n = 0;
+  a.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+    ASSERT_EQ(v.amount, b.canvas.pigment(i, j, k).amount);
+    ++n;
+  });
+  EXPECT_EQ(a.canvas.total_pigment(), b.canvas.total_pigment());
+  EXPECT_GT(n, 0u);
+}
+
+TEST(Watering, BadFieldsNameTheirPath) {
+  auto error_of = [](const std::string& op) {
+    try {
+      doc(patch("red") + "," + op);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(R"({"tool": "water", "width": -3, "points": [[0, 0], [9, 9]]})")
+                .find("operations[10].width: must be in (0, 512], got -3"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"tool": "water", "kernel": 60, "points": [[0, 0], [9, 9]]})").find("unknown field 'kernel'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"tool": "water", "points": [[0, 0]]})").find("operations[10].points: a stroke needs at least 2"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"tool": "water", "water": 1.5, "points": [[0, 0], [9, 9]]})").find("operations[10].water"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"tool": "water", "width": 30})").find("missing field 'points'"), std::string::npos);
+}
