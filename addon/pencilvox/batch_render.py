@@ -2,7 +2,16 @@
 """Render a Pencilvox .vdb to an image in Blender's background mode (DESIGN 7).
 
     blender -b --factory-startup --python addon/pencilvox/batch_render.py -- \\
-        --vdb paper.vdb -o paper.png [--samples N] [--resolution WxH] [--preset scan|raking]
+        --vdb paper.vdb -o paper.png [--samples N] [--resolution WxH] \\
+        [--preset scan|raking|desk] [--paper white|brown|washi] [--layers]
+
+Defaults (core/framing.py): 8 samples, 16 volume bounces, a volume step
+rate from the image's voxels per pixel (framing.auto_step_rate: 2 for the
+pumpkin at 800 x 600), the reconstruction filter of core/postfilter.py.
+``--layers`` renders the compositing layers of scene_setup.setup_layers
+(view layers Scene, Paper, Pigment; film transparent; volume passes): a .exr
+output is a multilayer EXR with every layer and pass, any other format gets
+the composite (Pigment over Paper over Scene).
 
 Works from the source tree and from an installed add-on (the package is found
 next to this file).  Prints progress lines and the render time; on failure
@@ -22,6 +31,9 @@ FORMATS = {".png": "PNG", ".exr": "OPEN_EXR", ".jpg": "JPEG", ".jpeg": "JPEG",
            ".tif": "TIFF", ".tiff": "TIFF"}
 
 
+DEFAULT_SAMPLES = 8     # = core/framing.DEFAULT_SAMPLES (a test checks), parsed before the import
+
+
 class UsageError(Exception):
     pass
 
@@ -37,12 +49,20 @@ def make_parser():
     p.add_argument("--vdb", required=True, help="canvas file written by the solver")
     p.add_argument("-o", "--output", required=True,
                    help="image to write (.png, .exr, .jpg, .tif)")
-    p.add_argument("--samples", type=int, default=16, help="Cycles samples (default 16)")
+    p.add_argument("--samples", type=int, default=None,
+                   help="Cycles samples (default 8: core/framing.DEFAULT_SAMPLES)")
     p.add_argument("--resolution", default=None,
                    help="WxH, or W (height from the sheet's aspect); "
                         "default 1 px per column, at most 1600 wide")
-    p.add_argument("--preset", choices=("scan", "raking"), default="scan",
-                   help="scan: top-down, 45 deg sun; raking: top-down, 10 deg sun")
+    p.add_argument("--preset", choices=("scan", "raking", "desk"), default="scan",
+                   help="scan: top-down, 45 deg sun; raking: top-down, 10 deg sun (relight "
+                        "with --sun-elevation / --sun-azimuth); desk: the sheet on a desk, "
+                        "perspective camera")
+    p.add_argument("--step-rate", type=float, default=None,
+                   help="Cycles volume step rate (default: from the voxels per pixel, 1 to 2)")
+    p.add_argument("--layers", action="store_true",
+                   help="compositing layers: view layers Scene / Paper / Pigment, film "
+                        "transparent, volume passes; .exr = multilayer EXR, else the composite")
     p.add_argument("--sun-azimuth", type=float, default=None,
                    help="degrees counter-clockwise from +x (default 135: upper left)")
     p.add_argument("--sun-elevation", type=float, default=None,
@@ -68,6 +88,10 @@ def script_args(argv):
 
 def parse_args(args):
     a = make_parser().parse_args(args)
+    if a.samples is None:
+        a.samples = DEFAULT_SAMPLES
+    if a.step_rate is not None and not (0.01 <= a.step_rate <= 100.0):
+        raise UsageError("--step-rate must be in [0.01, 100]")
     if a.samples < 1:
         raise UsageError("--samples must be >= 1, got %d" % a.samples)
     ext = os.path.splitext(a.output)[1].lower()
@@ -136,8 +160,14 @@ def run(a):
         kw["sun_azimuth_deg"] = a.sun_azimuth
     if a.volume_bounces is not None:
         kw["volume_bounces"] = a.volume_bounces
+    step_rate = a.step_rate if a.step_rate is not None else \
+        framing.auto_step_rate(info.size_x, info.size_y, *resolution)
     scene_setup.apply_preset(scene, ob, preset=a.preset, samples=a.samples,
-                             resolution=resolution, sun_elevation_deg=a.sun_elevation, **kw)
+                             resolution=resolution, sun_elevation_deg=a.sun_elevation,
+                             step_rate=step_rate, **kw)
+    if a.layers:
+        scene_setup.setup_layers(scene, ob)
+        scene_setup.setup_composite(scene)
     ext = os.path.splitext(out)[1].lower()
     r = scene.render
     _set_format(r.image_settings, FORMATS[ext])
@@ -147,6 +177,10 @@ def run(a):
     tmp = stem + ext
     smooth = postfilter.SMOOTH_VOXELS if a.smooth is None else a.smooth
     sigma = postfilter.sigma_pixels(smooth, info.size_x, info.size_y, *resolution)
+    if a.layers:
+        sigma = 0.0   # the layers are written as rendered (the filter reads one image)
+        if FORMATS[ext] == "OPEN_EXR":
+            _set_format(r.image_settings, "OPEN_EXR_MULTILAYER", depth="32")
     # With a filter, Cycles writes a linear float EXR that is filtered and then
     # saved through the scene's view transform and format.
     raw = stem + ".raw.exr" if sigma > 0 else tmp
@@ -156,9 +190,11 @@ def run(a):
     if a.save_blend:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(a.save_blend), check_existing=False)
         log("saved scene %s" % os.path.abspath(a.save_blend))
-    log("rendering %dx%d, preset %s, %d samples, %d volume bounces (Cycles CPU, %d threads)"
-        % (resolution[0], resolution[1], a.preset, a.samples, scene.cycles.volume_bounces,
-           r.threads))
+    log("rendering %dx%d, preset %s, paper %s, %d samples, %d volume bounces, step rate %.2f%s "
+        "(Cycles CPU, %d threads)"
+        % (resolution[0], resolution[1], a.preset, a.paper, a.samples,
+           scene.cycles.volume_bounces, step_rate,
+           ", layers %s" % "/".join(scene["pencilvox_layers"]) if a.layers else "", r.threads))
     t1 = time.time()
     try:
         try:
@@ -183,7 +219,7 @@ def run(a):
 
 def _set_format(settings, fmt, depth=None):
     settings.file_format = fmt
-    if fmt == "OPEN_EXR":
+    if fmt in ("OPEN_EXR", "OPEN_EXR_MULTILAYER"):
         settings.color_depth = depth or "16"
         settings.color_mode = "RGBA"
     else:

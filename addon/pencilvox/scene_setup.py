@@ -1,5 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Render presets for a canvas: "scan" and "raking" (DESIGN 6).
+"""Render presets for a canvas: "scan", "raking" and "desk" (DESIGN 6).
+
+"desk" puts the sheet on a desk (a matte wooden plane just under it) in a
+small 3D scene: perspective camera in front of the sheet 40 degrees above
+the desk (core/framing.desk_camera), sun at 40 degrees, a room-grey world.
+``setup_layers`` splits a scene into compositing layers: view layers
+"Paper" (the sheet's paper alone), "Pigment" (the pigment, the paper held
+out) and "Scene" (everything else, the sheet held out), film transparent,
+volume passes on, for a multilayer EXR.
 
 Both use the scan camera: orthographic, top-down, centred on the sheet at
 (W vs / 2, H vs / 2), ortho_scale = W vs, image in the sheet's aspect ratio.
@@ -95,7 +103,7 @@ def setup_world(scene, color=WORLD_COLOR):
 
 
 def setup_cycles(scene, samples=16, resolution=None, info=None, seed=0,
-                 volume_bounces=VOLUME_BOUNCES):
+                 volume_bounces=VOLUME_BOUNCES, step_rate=1.0):
     scene.render.engine = 'CYCLES'
     cy = scene.cycles
     cy.device = 'CPU'
@@ -112,7 +120,7 @@ def setup_cycles(scene, samples=16, resolution=None, info=None, seed=0,
     cy.transmission_bounces = 2
     cy.caustics_reflective = False
     cy.caustics_refractive = False
-    cy.volume_step_rate = 1.0
+    cy.volume_step_rate = float(step_rate)   # times the material's rate (core/transfer.py)
     cy.volume_max_steps = 1024
     r = scene.render
     if resolution is not None:
@@ -130,20 +138,197 @@ def setup_cycles(scene, samples=16, resolution=None, info=None, seed=0,
     scene.display_settings.display_device = 'sRGB'
 
 
+DESK_NAME = "Pencilvox Desk"
+DESK_COLOR = (0.30, 0.17, 0.08)     # linear: oiled oak
+DESK_WORLD_COLOR = (0.25, 0.25, 0.25)
+
+
+def setup_desk_camera(scene, info, elevation_deg=framing.DESK_CAMERA_ELEVATION_DEG):
+    f = framing.desk_camera(info.size_x, info.size_y, info.voxel_size_m, elevation_deg)
+    cam = bpy.data.cameras.get(CAMERA_NAME) or bpy.data.cameras.new(CAMERA_NAME)
+    cam.type = 'PERSP'
+    cam.lens = f.lens_mm
+    cam.sensor_width = f.sensor_mm
+    cam.sensor_fit = 'HORIZONTAL'
+    cam.clip_start = f.clip_start
+    cam.clip_end = f.clip_end
+    cam.shift_x = cam.shift_y = 0.0
+    ob = _object(scene, CAMERA_NAME, cam)
+    ob.location = f.location
+    ob.rotation_mode = 'XYZ'
+    ob.rotation_euler = f.rotation_euler
+    ob.scale = (1.0, 1.0, 1.0)
+    scene.camera = ob
+    return ob, f
+
+
+def setup_desk(scene, info, framing_info):
+    """A matte wooden desk plane just under the sheet (z = -0.1 voxel)."""
+    mesh = bpy.data.meshes.get(DESK_NAME)
+    if mesh is None:
+        mesh = bpy.data.meshes.new(DESK_NAME)
+        mesh.from_pydata([(-0.5, -0.5, 0), (0.5, -0.5, 0), (0.5, 0.5, 0), (-0.5, 0.5, 0)], [],
+                         [(0, 1, 2, 3)])
+    ob = bpy.data.objects.get(DESK_NAME)
+    if ob is None or ob.type != 'MESH':
+        ob = bpy.data.objects.new(DESK_NAME, mesh)
+    if ob.name not in scene.collection.objects:
+        scene.collection.objects.link(ob)
+    size = framing_info.desk_size
+    w, h = info.sheet_size_m
+    ob.location = (w / 2.0, h / 2.0, -0.1 * info.voxel_size_m)
+    ob.scale = (size, size, 1.0)
+    mat = bpy.data.materials.get(DESK_NAME) or bpy.data.materials.new(DESK_NAME)
+    mat.use_nodes = True
+    bsdf = mat.node_tree.nodes.get("Principled BSDF")
+    if bsdf is not None:
+        bsdf.inputs["Base Color"].default_value = (*DESK_COLOR, 1.0)
+        bsdf.inputs["Roughness"].default_value = 0.55
+    if not mesh.materials:
+        mesh.materials.append(mat)
+    ob["pencilvox_desk"] = True
+    return ob
+
+
 def apply_preset(scene, canvas_ob, preset="scan", samples=16, resolution=None,
                  sun_azimuth_deg=framing.DEFAULT_SUN_AZIMUTH_DEG, sun_elevation_deg=None,
-                 volume_bounces=VOLUME_BOUNCES):
+                 volume_bounces=VOLUME_BOUNCES, step_rate=1.0):
     """Set up camera, light, world and Cycles for ``canvas_ob``; returns the CanvasInfo."""
     from .volumes import canvas_info_of
 
     info = canvas_info_of(canvas_ob)
+    if preset not in framing.PRESETS:
+        raise ValueError("unknown preset %r (one of: %s)" % (preset, ", ".join(framing.PRESETS)))
     elevation = framing.preset_sun_elevation(preset) if sun_elevation_deg is None \
         else float(sun_elevation_deg)
-    setup_camera(scene, info)
+    if preset == "desk":
+        _, f = setup_desk_camera(scene, info)
+        setup_desk(scene, info, f)
+        setup_world(scene, DESK_WORLD_COLOR)
+    else:
+        setup_camera(scene, info)
+        setup_world(scene)
     setup_sun(scene, elevation, sun_azimuth_deg,
               irradiance=SHEET_IRRADIANCE * framing.preset_irradiance(preset))
-    setup_world(scene)
     setup_cycles(scene, samples=samples, resolution=resolution, info=info,
-                 volume_bounces=volume_bounces)
+                 volume_bounces=volume_bounces, step_rate=step_rate)
     scene["pencilvox_preset"] = preset
     return info
+
+
+LAYER_PAPER = "Paper"
+LAYER_PIGMENT = "Pigment"
+LAYER_SCENE = "Scene"
+
+
+def _collection(scene, name):
+    coll = bpy.data.collections.get(name) or bpy.data.collections.new(name)
+    if coll.name not in scene.collection.children:
+        scene.collection.children.link(coll)
+    return coll
+
+
+def _layer_collection(view_layer, coll):
+    for lc in view_layer.layer_collection.children:
+        if lc.collection == coll:
+            return lc
+    raise KeyError(coll.name)
+
+
+def setup_layers(scene, canvas_ob, passes=True):
+    """Compositing layers (DESIGN 6): paper and pigment as separate view layers.
+
+    The canvas object keeps the paper (its material slot is set per object to
+    a paper-only material); a second object on the same Volume datablock (the
+    grids are loaded once) gets a pigment-only material.  View layers:
+    "Paper": the paper alone; "Pigment": the pigment, the paper a holdout
+    (alpha 0 where paper hides it, so pigment over paper composites);
+    "Scene": every other object, the sheet a holdout.  Film transparent;
+    each layer with the volume direct / indirect passes.  Returns
+    {layer name: view layer}.
+    """
+    from . import shading
+    from .volumes import canvas_info_of
+
+    info = canvas_info_of(canvas_ob)
+    vol = canvas_ob.data
+    base = vol.materials[0] if vol.materials else None
+    settings = {}
+    if base is not None and base.node_tree and shading.PAPER_NODE in base.node_tree.nodes:
+        node = base.node_tree.nodes[shading.PAPER_NODE]
+        settings = dict(paper=tuple(node.inputs["Paper Color"].default_value)[:3],
+                        solid_threshold=node.inputs["Solid Threshold"].default_value,
+                        paper_density=node.inputs["Solid Density"].default_value,
+                        ramp_start=node.inputs["Ramp Start"].default_value,
+                        ramp_width=node.inputs["Ramp Width"].default_value,
+                        loose_density=node.inputs["Loose Density"].default_value)
+    paper_mat = shading.build_canvas_material(canvas_ob.name + " paper", info.voxel_size_m,
+                                              has_pigment=False, **settings)
+    pigment_mat = shading.build_canvas_material(canvas_ob.name + " pigment", info.voxel_size_m,
+                                                has_paper=False, **settings)
+    pig_ob = bpy.data.objects.new(canvas_ob.name + " pigment", vol)
+    pig_ob["pencilvox_pigment_layer"] = True
+    for ob, mat in ((canvas_ob, paper_mat), (pig_ob, pigment_mat)):
+        if not ob.material_slots:
+            vol.materials.append(base)
+        ob.material_slots[0].link = 'OBJECT'
+        ob.material_slots[0].material = mat
+    c_paper = _collection(scene, "Pencilvox Paper")
+    c_pigment = _collection(scene, "Pencilvox Pigment")
+    for coll in canvas_ob.users_collection:
+        coll.objects.unlink(canvas_ob)
+    c_paper.objects.link(canvas_ob)
+    c_pigment.objects.link(pig_ob)
+    # Everything else (desk, props) moves into "Pencilvox Scene".
+    c_scene = _collection(scene, "Pencilvox Scene")
+    for ob in list(scene.collection.objects):
+        if ob.type not in ('CAMERA', 'LIGHT'):
+            scene.collection.objects.unlink(ob)
+            c_scene.objects.link(ob)
+
+    first = scene.view_layers[0]
+    first.name = LAYER_SCENE
+    layers = {LAYER_SCENE: first}
+    for name in (LAYER_PAPER, LAYER_PIGMENT):
+        layers[name] = scene.view_layers.get(name) or scene.view_layers.new(name)
+    rules = {  # collection -> (excluded, holdout) per layer
+        LAYER_SCENE: {c_paper: (False, True), c_pigment: (False, True), c_scene: (False, False)},
+        LAYER_PAPER: {c_paper: (False, False), c_pigment: (True, False), c_scene: (True, False)},
+        LAYER_PIGMENT: {c_paper: (False, True), c_pigment: (False, False), c_scene: (True, False)},
+    }
+    for name, vl in layers.items():
+        for coll, (exclude, holdout) in rules[name].items():
+            lc = _layer_collection(vl, coll)
+            lc.exclude = exclude
+            lc.holdout = holdout
+        vl.use_pass_combined = True
+        if passes:
+            vl.cycles.use_pass_volume_direct = True
+            vl.cycles.use_pass_volume_indirect = True
+    scene.render.film_transparent = True
+    scene["pencilvox_layers"] = [LAYER_SCENE, LAYER_PAPER, LAYER_PIGMENT]
+    return layers
+
+
+def setup_composite(scene, background=(0.0, 0.0, 0.0)):
+    """Compositor: Scene, then Paper, then Pigment, alpha-over in that order."""
+    scene.use_nodes = True
+    nt = scene.node_tree
+    nt.nodes.clear()
+    comp = nt.nodes.new("CompositorNodeComposite")
+    comp.location = (900, 0)
+    prev = None
+    for n, name in enumerate((LAYER_SCENE, LAYER_PAPER, LAYER_PIGMENT)):
+        rl = nt.nodes.new("CompositorNodeRLayers")
+        rl.layer = name
+        rl.location = (0, -300 * n)
+        if prev is None:
+            prev = rl.outputs["Image"]
+            continue
+        over = nt.nodes.new("CompositorNodeAlphaOver")
+        over.location = (300 + 200 * n, -150 * n)
+        nt.links.new(prev, over.inputs[1])
+        nt.links.new(rl.outputs["Image"], over.inputs[2])
+        prev = over.outputs["Image"]
+    nt.links.new(prev, comp.inputs["Image"])
+    return nt

@@ -273,14 +273,16 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
                           paper_density=None, pigment_strength=1.0,
                           anisotropy=transfer.ANISOTROPY, solid_threshold=None,
                           ramp_start=None, ramp_width=None, loose_density=None,
-                          has_pigment=True):
+                          has_pigment=True, has_paper=True):
     """A new material "<name> Pencilvox" for a canvas of voxel size ``voxel_size_m``.
 
     ``paper``: a look of transfer.PAPER_LOOKS (core/paper_looks.json: color and
     transfer function) or a linear RGB triple (the white look's transfer
     function in that color); ``paper_density`` (Solid Density), ``ramp_start``,
     ``ramp_width``, ``loose_density``: None takes the look's value;
-    ``solid_threshold``: the file's pencilvox_solid_threshold (None: 0.5).
+    ``solid_threshold``: the file's pencilvox_solid_threshold (None: 0.5);
+    ``has_paper`` / ``has_pigment``: False leaves that part out (compositing
+    layers: scene_setup.setup_layers).
     """
     look = transfer.paper_look(paper if isinstance(paper, str) else transfer.DEFAULT_PAPER)
     paper_rgb = look.color if isinstance(paper, str) else tuple(float(c) for c in paper)
@@ -330,7 +332,7 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     gin["Loose Density"].default_value = float(loose_density)
     gin["Anisotropy"].default_value = float(anisotropy)
     links.new(v_inv.outputs[0], gin["Inverse Voxel Size"])
-    result = g_paper.outputs["Volume"]
+    result = g_paper.outputs["Volume"] if has_paper else None
 
     if has_pigment:
         a_k = _attribute(nodes, "pigment_k", (-600, -250))
@@ -341,12 +343,17 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
         links.new(a_s.outputs["Vector"], pin["S"])
         pin["Strength"].default_value = float(pigment_strength)
         links.new(v_inv.outputs[0], pin["Inverse Voxel Size"])
-        add = nodes.new("ShaderNodeAddShader")
-        add.location = (600, 0)
-        links.new(result, add.inputs[0])
-        links.new(g_pig.outputs["Volume"], add.inputs[1])
-        result = add.outputs[0]
+        if result is None:
+            result = g_pig.outputs["Volume"]
+        else:
+            add = nodes.new("ShaderNodeAddShader")
+            add.location = (600, 0)
+            links.new(result, add.inputs[0])
+            links.new(g_pig.outputs["Volume"], add.inputs[1])
+            result = add.outputs[0]
 
+    if result is None:
+        raise ValueError("a canvas material needs the paper or the pigment")
     links.new(result, out.inputs["Volume"])
     return mat
 

@@ -73,7 +73,7 @@ def test_sun_strength_and_presets():
     assert framing.preset_sun_elevation("raking") == 10.0
     assert 5 <= framing.RAKING_SUN_ELEVATION_DEG <= 15
     with pytest.raises(ValueError):
-        framing.preset_sun_elevation("desk")
+        framing.preset_sun_elevation("studio")
     with pytest.raises(ValueError):
         framing.sun_rotation_euler(0, 0)
 
@@ -83,4 +83,41 @@ def test_preset_irradiance():
     assert framing.preset_irradiance("scan") == 1.0
     assert 0.5 < framing.preset_irradiance("raking") < 1.0
     with pytest.raises(ValueError):
-        framing.preset_irradiance("desk")
+        framing.preset_irradiance("studio")
+
+
+def test_desk_camera_looks_at_the_sheet():
+    f = framing.desk_camera(2480, 1536, 2e-5)
+    w, h = 2480 * 2e-5, 1536 * 2e-5
+    theta = f.rotation_euler[0]
+    view = (0.0, math.sin(theta), -math.cos(theta))
+    to_centre = [w / 2 - f.location[0], h / 2 - f.location[1], -f.location[2]]
+    n = math.sqrt(sum(c * c for c in to_centre))
+    assert sum(a * b / n for a, b in zip(view, to_centre)) == pytest.approx(1.0)
+    assert f.location[1] < 0 < f.location[2]          # in front of the sheet, above the desk
+    # The sheet's width fits the frame with the margin.
+    half = math.atan(f.sensor_mm / 2 / f.lens_mm)
+    assert 2 * n * math.tan(half) == pytest.approx(framing.DESK_MARGIN * w)
+    assert f.clip_start < n < f.clip_end and f.desk_size > w
+    with pytest.raises(ValueError):
+        framing.desk_camera(10, 10, 2e-5, elevation_deg=90)
+
+
+def test_auto_step_rate():
+    assert framing.auto_step_rate(256, 192, 256, 192) == 1.0      # 1 px per voxel
+    assert framing.auto_step_rate(256, 192, 512, 384) == 1.0
+    assert framing.auto_step_rate(2480, 1536, 800, 600) == framing.MAX_STEP_RATE
+    assert 1.0 < framing.auto_step_rate(2480, 1536, 1600, 990) < framing.MAX_STEP_RATE
+    assert "desk" in framing.PRESETS and framing.preset_sun_elevation("desk") > 0
+
+
+def test_batch_default_samples_is_framings():
+    import importlib.util
+    import os
+    path = os.path.join(os.path.dirname(framing.__file__), "..", "batch_render.py")
+    spec = importlib.util.spec_from_file_location("batch_render_for_test", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.DEFAULT_SAMPLES == framing.DEFAULT_SAMPLES
+    assert mod.parse_args(["--vdb", "x.vdb", "-o", "x.png"]).samples == framing.DEFAULT_SAMPLES
+    assert mod.parse_args(["--vdb", "x.vdb", "-o", "x.png", "--preset", "desk"]).preset == "desk"

@@ -31,8 +31,11 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-  std::string input, output, preset = "scan", resolution, blender;
+  std::string input, output, preset = "scan", resolution, blender, paper = "white";
   int samples = 0;
+  double sun_elevation = 0, sun_azimuth = 0, step_rate = 0;
+  bool layers = false;
+  CLI::Option *elevation_option = nullptr, *azimuth_option = nullptr;
 };
 
 std::string batch_script() {
@@ -63,8 +66,23 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
   CLI::App* sub = app.add_subcommand("render", "render a document or a .vdb canvas with Cycles (runs blender -b)");
   sub->add_option("input", opt->input, "drawing document (.json) or canvas (.vdb)")->required();
   sub->add_option("-o,--output", opt->output, "output image (.png or .exr)")->required();
-  sub->add_option("--preset", opt->preset, "scan or raking")->check(CLI::IsMember({"scan", "raking"}))->capture_default_str();
-  sub->add_option("--samples", opt->samples, "Cycles samples (default: the batch script's)")->check(CLI::Range(1, 65536));
+  sub->add_option("--preset", opt->preset,
+                  "scan (top-down, sun at 45 deg), raking (top-down, sun at 10 deg: relight with --sun-elevation and "
+                  "--sun-azimuth) or desk (the sheet on a desk, perspective camera)")
+      ->check(CLI::IsMember({"scan", "raking", "desk"}))
+      ->capture_default_str();
+  sub->add_option("--samples", opt->samples, "Cycles samples (default 8)")->check(CLI::Range(1, 65536));
+  sub->add_option("--paper", opt->paper, "paper look: white, brown, washi (addon/pencilvox/core/paper_looks.json)")
+      ->check(CLI::IsMember({"white", "brown", "washi"}))
+      ->capture_default_str();
+  opt->elevation_option = sub->add_option("--sun-elevation", opt->sun_elevation, "sun elevation, degrees (default: the preset's)")
+      ->check(CLI::Range(0.01, 90.0));
+  opt->azimuth_option = sub->add_option("--sun-azimuth", opt->sun_azimuth, "sun azimuth, degrees counter-clockwise from +x (default 135: upper left)");
+  sub->add_option("--step-rate", opt->step_rate, "Cycles volume step rate (default: 1 to 2 from the voxels per pixel)")
+      ->check(CLI::Range(0.01, 100.0));
+  sub->add_flag("--layers", opt->layers,
+                "compositing layers Scene / Paper / Pigment, film transparent, volume passes: a .exr output is a "
+                "multilayer EXR, other formats get the composite");
   sub->add_option("--resolution", opt->resolution, "image size WxH (default: the sheet's aspect, 1 px per column up to 1600)");
   sub->add_option("--blender", opt->blender, "Blender executable (default: $BLENDER or blender)");
   return [opt, &global] {
@@ -90,12 +108,19 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
     std::vector<std::string> args = {blender, "-b", "--factory-startup", "--python-exit-code", "1",
                                      "--python", batch_script(), "--", "--vdb", vdb, "-o", opt->output,
                                      "--preset", opt->preset};
+    args.insert(args.end(), {"--paper", opt->paper});
     if (opt->samples > 0) args.insert(args.end(), {"--samples", std::to_string(opt->samples)});
+    if (opt->elevation_option->count() > 0) args.insert(args.end(), {"--sun-elevation", fmt::format("{}", opt->sun_elevation)});
+    if (opt->azimuth_option->count() > 0) args.insert(args.end(), {"--sun-azimuth", fmt::format("{}", opt->sun_azimuth)});
+    if (opt->step_rate > 0) args.insert(args.end(), {"--step-rate", fmt::format("{}", opt->step_rate)});
+    if (opt->layers) args.push_back("--layers");
     if (!opt->resolution.empty()) args.insert(args.end(), {"--resolution", opt->resolution});
     const int status = run(args);
     std::error_code ec;
     if (!temporary.empty()) fs::remove(temporary, ec);
-    if (status != 0) throw std::runtime_error(fmt::format("Blender failed (exit status {}); see its output above", status));
+    if (status == 2) throw InputError("Blender refused the input (exit status 2): see pencilvox-render's message above");
+    if (status != 0)
+      throw std::runtime_error(fmt::format("Blender failed (exit status {}); see its output above", status));
     if (!global.quiet) std::printf("%s: rendered in %.1f s\n", opt->output.c_str(), seconds_since(start));
   };
 }

@@ -77,19 +77,10 @@ inline void column_reflectance(const float* pulp, const float* talc, int depth, 
         break;
       }
   float r[3] = {0.f, 0.f, 0.f}, r_below[3] = {0.f, 0.f, 0.f}, t[3] = {1.f, 1.f, 1.f};
-  for (int k = top; k >= 0; --k) {
-    const int b = k < depth ? PaperOptics::bin(pulp[k] + talc[k]) : 0;
-    const bool pigment = kPigment && pig.amount && k < pig.size_z && pig.amount[k] > 0.f;
-    Layer l[3];
-    if (pigment) {
-      for (int ch = 0; ch < 3; ++ch) l[ch] = km_layer(po.k[ch][b] + pig.k[3 * k + ch], po.s[b] + pig.s[3 * k + ch]);
-    } else {
-      if (b == 0) continue;  // air
-      l[0] = po.layer[b][0], l[1] = po.layer[b][1], l[2] = po.layer[b][2];
-    }
-    // Stacking (DESIGN 5): R = R1 + T1^2 R2 / (1 - R1 R2), seen from above;
-    // r_below is the stack's reflectance from below, to add the next layer.
-    // One division for the three channels' 1 / (1 - R1 R2).
+  // Stacking (DESIGN 5): R = R1 + T1^2 R2 / (1 - R1 R2), seen from above;
+  // r_below is the stack's reflectance from below, to add the next layer.
+  // One division for the three channels' 1 / (1 - R1 R2).
+  auto add_below = [&](const Layer* l) {
     const float q0 = 1.f - r_below[0] * l[0].r, q1 = 1.f - r_below[1] * l[1].r, q2 = 1.f - r_below[2] * l[2].r;
     const float inv = 1.f / (q0 * q1 * q2);
     const float d[3] = {q1 * q2 * inv, q0 * q2 * inv, q0 * q1 * inv};
@@ -98,6 +89,18 @@ inline void column_reflectance(const float* pulp, const float* talc, int depth, 
       r_below[ch] = l[ch].r + l[ch].t * l[ch].t * r_below[ch] * d[ch];
       t[ch] *= l[ch].t * d[ch];
     }
+  };
+  for (int k = top; k >= 0; --k) {
+    const int b = k < depth ? PaperOptics::bin(pulp[k] + talc[k]) : 0;
+    if (kPigment && pig.amount && k < pig.size_z && pig.amount[k] > 0.f) {
+      // Pigment lies on the paper of its voxel (it fills the pores above the
+      // fibers' surface, which Cycles' interpolated iso-surface puts low in
+      // the voxel): a pigment layer over the voxel's paper layer.
+      Layer l[3];
+      for (int ch = 0; ch < 3; ++ch) l[ch] = km_layer(pig.k[3 * k + ch], pig.s[3 * k + ch]);
+      add_below(l);
+    }
+    if (b > 0) add_below(po.layer[b]);
     if (t[0] < kOpaque && t[1] < kOpaque && t[2] < kOpaque) break;  // nothing below shows
   }
   out[0] = r[0], out[1] = r[1], out[2] = r[2];
@@ -119,7 +122,9 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
 
   // The sun: direction as in the add-on's framing.sun_direction.
   const float elevation = o.light_elevation_deg * kPi / 180.f, azimuth = o.light_azimuth_deg * kPi / 180.f;
-  const float sin_el = std::sin(elevation), tan_el = std::tan(elevation);
+  // tan(90 degrees) in float is huge or negative: a sun that high casts no
+  // shadow over the canvas's height anyway.
+  const float sin_el = std::sin(elevation), tan_el = std::tan(std::min(elevation, 89.9f * kPi / 180.f));
   const float dx = std::cos(azimuth), dy = std::sin(azimuth);
   // Exposure: a lit column shows its reflectance (a calibrated scan).
   const float exposure = 1.f / (sin_el + PreviewLight::kAmbient);

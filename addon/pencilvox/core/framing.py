@@ -21,13 +21,24 @@ RAKING_SUN_ELEVATION_DEG = 10.0
 # Light from the upper left of the image (-x, +y): the convention of drawings.
 DEFAULT_SUN_AZIMUTH_DEG = 135.0
 
-PRESETS = ("scan", "raking")
+PRESETS = ("scan", "raking", "desk")
+# "desk": the sheet on a desk in a small 3D scene, seen by a perspective
+# camera from the front, DESK_CAMERA_ELEVATION_DEG above the desk.
+DESK_SUN_ELEVATION_DEG = 40.0
+DESK_CAMERA_ELEVATION_DEG = 40.0
+DESK_LENS_MM = 50.0
+DESK_SENSOR_MM = 36.0
+DESK_MARGIN = 1.5            # the frame is this many sheet widths wide
+# Batch renders: default Cycles samples and volume bounces (README, budget:
+# the pumpkin at 800 x 600 within 120 s on 2 cores).
+DEFAULT_SAMPLES = 8
+MAX_STEP_RATE = 2.0
 # Sun irradiance on the sheet plane, as a fraction of the calibrated pi (a
 # white Lambertian plane = 1.0).  At 10 degrees the sunlit flanks of fibers
 # get up to ~3x the plane's irradiance: at 1.0 about half of a raking image
 # of table1-1 paper (2 px per voxel, after the reconstruction filter) is
 # clipped white; at 0.7, 13 %, with a mean of 0.87 sRGB (examples/paper).
-PRESET_IRRADIANCE = {"scan": 1.0, "raking": 0.7}
+PRESET_IRRADIANCE = {"scan": 1.0, "raking": 0.7, "desk": 0.8}
 
 
 def parse_resolution(text: str) -> Tuple[int, Optional[int]]:
@@ -125,11 +136,60 @@ def sun_strength_for(elevation_deg: float, irradiance: float) -> float:
     return irradiance / math.sin(math.radians(elevation_deg))
 
 
+def auto_step_rate(size_x: int, size_y: int, res_x: int, res_y: int) -> float:
+    """Cycles volume step rate for an image of res_x x res_y of the whole sheet.
+
+    The step (in voxels, times the material's own rate) can grow with the
+    voxels a pixel covers: detail finer than a pixel averages out anyway,
+    and the step count is what a volume render's time is made of.  1 at one
+    pixel per voxel or more, up to MAX_STEP_RATE (2: the pumpkin at 800 x 600,
+    3.1 voxels per pixel, renders in about half the time of rate 1).
+    """
+    voxels_per_pixel = max(size_x / float(res_x), size_y / float(res_y))
+    return min(MAX_STEP_RATE, max(1.0, 0.65 * voxels_per_pixel))
+
+
+@dataclass
+class DeskFraming:
+    location: Tuple[float, float, float]
+    rotation_euler: Tuple[float, float, float]
+    lens_mm: float
+    sensor_mm: float
+    clip_start: float
+    clip_end: float
+    desk_size: float          # side of the desk plane, metres, centred on the sheet
+
+
+def desk_camera(size_x: int, size_y: int, voxel_size_m: float,
+                elevation_deg: float = DESK_CAMERA_ELEVATION_DEG,
+                margin: float = DESK_MARGIN) -> DeskFraming:
+    """Perspective camera in front of the sheet (-y side) looking at its centre.
+
+    A camera with Euler (theta, 0, 0) looks along (0, sin theta, -cos theta):
+    theta = 90 deg - elevation aims it down at the sheet from the front.  The
+    distance fits ``margin`` sheet widths into the horizontal field of view.
+    """
+    if voxel_size_m <= 0:
+        raise ValueError("voxel size must be positive")
+    if not (0.0 < elevation_deg < 90.0):
+        raise ValueError("camera elevation must be in (0, 90) degrees, got %r" % (elevation_deg,))
+    w, h = size_x * voxel_size_m, size_y * voxel_size_m
+    half_fov = math.atan(DESK_SENSOR_MM / 2.0 / DESK_LENS_MM)
+    dist = (margin * max(w, h) / 2.0) / math.tan(half_fov)
+    el = math.radians(elevation_deg)
+    loc = (w / 2.0, h / 2.0 - dist * math.cos(el), dist * math.sin(el))
+    return DeskFraming(location=loc, rotation_euler=(math.radians(90.0 - elevation_deg), 0.0, 0.0),
+                       lens_mm=DESK_LENS_MM, sensor_mm=DESK_SENSOR_MM,
+                       clip_start=dist * 0.01, clip_end=dist * 20.0, desk_size=8.0 * max(w, h))
+
+
 def preset_sun_elevation(preset: str) -> float:
     if preset == "scan":
         return SCAN_SUN_ELEVATION_DEG
     if preset == "raking":
         return RAKING_SUN_ELEVATION_DEG
+    if preset == "desk":
+        return DESK_SUN_ELEVATION_DEG
     raise ValueError("unknown preset %r (one of: %s)" % (preset, ", ".join(PRESETS)))
 
 
