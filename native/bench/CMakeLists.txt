@@ -11,6 +11,10 @@ add_executable(pencilvox_bench_pencil bench_pencil.cpp)
 target_link_libraries(pencilvox_bench_pencil PRIVATE pencilvox_core benchmark::benchmark)
 target_include_directories(pencilvox_bench_pencil PRIVATE ${PROJECT_SOURCE_DIR}/native)
 target_compile_definitions(pencilvox_bench_pencil PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Scaling runs against sheet area and stroke count (scripts/bench-scaling.py).
+add_executable(pencilvox_bench_scaling bench_scaling.cpp)
+target_link_libraries(pencilvox_bench_scaling PRIVATE pencilvox_core benchmark::benchmark)
+target_include_directories(pencilvox_bench_scaling PRIVATE ${PROJECT_SOURCE_DIR}/native)
 # Watering and eraser budgets on the pumpkin.
 add_executable(pencilvox_bench_watering bench_watering.cpp)
 target_link_libraries(pencilvox_bench_watering PRIVATE pencilvox_core benchmark::benchmark)

@@ -3,8 +3,11 @@
 """Budget (DESIGN 8): ODA with R = 8 on a 2480 x 1536 height field at least
 10x faster than scipy.ndimage.grey_closing on the same field, in the same run.
 
-    PENCILVOX_MODULE_DIR=build/native/python /usr/bin/python3 native/bench/oda_vs_scipy.py
+    PENCILVOX_MODULE_DIR=build/native/python /usr/bin/python3 native/bench/oda_vs_scipy.py [--json]
+
+With --json the one line printed is a JSON object (scripts/bench-table.py).
 """
+import json
 import os
 import sys
 import time
@@ -39,6 +42,9 @@ def main():
     m = 2 * r
     assert np.allclose(oda[m:-m, m:-m], (closed - heights)[m:-m, m:-m], atol=1e-4), "results differ"
     speedup = t_scipy / t_ours
+    if "--json" in sys.argv[1:]:
+        print(json.dumps({"radius": radius, "pencilvox_s": t_ours, "scipy_s": t_scipy, "speedup": speedup}))
+        return 0 if speedup >= 10 else 1
     print(f"ODA R={radius:g} on 2480 x 1536: pencilvox {t_ours * 1000:.1f} ms, scipy grey_closing "
           f"{t_scipy * 1000:.1f} ms, speedup {speedup:.1f}x (budget >= 10x): {'ok' if speedup >= 10 else 'OVER BUDGET'}")
     return 0 if speedup >= 10 else 1

@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Scaling runs: time and peak RSS of paper generation and of a pencil pass
+against sheet area, and of a pencil pass against stroke count
+(native/bench/bench_scaling.cpp). Each size runs in a process of its own, so
+each peak RSS is its own. Writes the figures to docs/scaling.json, the plot
+to docs/scaling.png, and prints them as a Markdown table.
+
+    BUILD_DIR=build-bench bash scripts/build.sh
+    /usr/bin/python3 scripts/bench-scaling.py --build-dir build-bench
+    /usr/bin/python3 scripts/bench-scaling.py --replot          # only redraw docs/scaling.png from the JSON
+
+Needs python3-matplotlib (scripts/setup-debian.sh).
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import ROOT, list_benchmarks, machine_line, run_benchmark  # noqa: E402
+
+SERIES = {
+    "paper": ("BM_ScalePaper", "paper table1-1, W x 3W/4 x 6"),
+    "hatch": ("BM_ScaleHatch", "pencil pass hatching the whole sheet (width 8, every 12 rows)"),
+    "strokes": ("BM_ScaleStrokes", "pencil pass, N random strokes of width 8 on 2048 x 1536 x 6"),
+}
+
+
+def run_all(binary, series):
+    names = list_benchmarks(binary)
+    data = {"machine_before": machine_line(), "series": {}}
+    for key in series:
+        family, _ = SERIES[key]
+        points = []
+        for name in names:
+            m = re.match(re.escape(family) + r"/(\d+)\b", name)
+            if not m:
+                continue
+            sys.stderr.write("bench-scaling.py: %s ...\n" % name)
+            r = run_benchmark(binary, name)
+            if r["returncode"] != 0 or not r["runs"]:
+                sys.stderr.write(r["output"])
+                sys.exit("bench-scaling.py: %s failed" % name)
+            run = r["runs"][0]
+            points.append({"arg": int(m.group(1)), "megapixels": run["megapixels"], "strokes": run["strokes"],
+                           "time_s": r["times_s"][0], "peak_rss_mib": r["peak_rss_mib"],
+                           "others_cores": r["others_cores"]})
+        data["series"][key] = points
+    data["machine_after"] = machine_line()
+    return data
+
+
+def print_table(data):
+    for key, points in data["series"].items():
+        print("%s:\n" % SERIES[key][1])
+        x_name = "strokes" if key == "strokes" else "sheet"
+        print("| %s | megapixels | strokes | time | peak RSS | other load (cores) |" % x_name)
+        print("|---|---|---|---|---|---|")
+        for p in points:
+            x = "%d" % p["strokes"] if key == "strokes" else "%d x %d" % (p["arg"], p["arg"] * 3 // 4)
+            print("| %s | %.2f | %d | %.2f s | %.0f MiB | %.1f |" % (
+                x, p["megapixels"], p["strokes"], p["time_s"], p["peak_rss_mib"], p["others_cores"]))
+        print()
+    print("Before: %s. After: %s." % (data["machine_before"], data["machine_after"]))
+
+
+def plot(data, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex="col")
+    area = [("paper", "paper table1-1 (depth 6)", "tab:blue"),
+            ("hatch", "pencil pass hatching the sheet", "tab:red")]
+    for key, label, color in area:
+        pts = data["series"].get(key, [])
+        if not pts:
+            continue
+        x = [p["megapixels"] for p in pts]
+        axes[0][0].plot(x, [p["time_s"] for p in pts], "o-", color=color, label=label)
+        axes[1][0].plot(x, [p["peak_rss_mib"] for p in pts], "o-", color=color, label=label)
+    pts = data["series"].get("strokes", [])
+    if pts:
+        x = [p["strokes"] for p in pts]
+        axes[0][1].plot(x, [p["time_s"] for p in pts], "o-", color="tab:red", label="pencil pass")
+        axes[1][1].plot(x, [p["peak_rss_mib"] for p in pts], "o-", color="tab:red", label="pencil pass (paper included)")
+    axes[0][0].set_title("against sheet area (W x 3W/4)")
+    axes[0][1].set_title("against stroke count (2048 x 1536 x 6, width 8)")
+    axes[0][0].set_ylabel("time (s)")
+    axes[1][0].set_ylabel("peak RSS (MiB)")
+    axes[1][0].set_xlabel("sheet area (megapixels)")
+    axes[1][1].set_xlabel("strokes")
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+        ax.set_ylim(bottom=0)
+        ax.set_xlim(left=0)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8, loc="upper left" if ax is not axes[1][1] else "lower right")
+    others = [p["others_cores"] for pts in data["series"].values() for p in pts]
+    load = " (other processes kept %.1f of %d cores busy on average)" % (
+        sum(others) / len(others), os.cpu_count()) if others else ""
+    fig.suptitle("Pencilvox scaling, one process per point%s" % load, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--build-dir", default=os.environ.get("BUILD_DIR", "build"))
+    ap.add_argument("--json", default=os.path.join(ROOT, "docs/scaling.json"))
+    ap.add_argument("--png", default=os.path.join(ROOT, "docs/scaling.png"))
+    ap.add_argument("--series", nargs="+", choices=sorted(SERIES), default=["paper", "hatch", "strokes"])
+    ap.add_argument("--replot", action="store_true", help="do not run; plot the JSON again")
+    args = ap.parse_args()
+    if args.replot:
+        with open(args.json) as f:
+            data = json.load(f)
+    else:
+        binary = os.path.join(ROOT, args.build_dir, "native/bench/pencilvox_bench_scaling")
+        if not os.path.exists(binary):
+            sys.exit("bench-scaling.py: no %s; build first: BUILD_DIR=%s bash scripts/build.sh" % (binary, args.build_dir))
+        data = run_all(binary, args.series)
+        with open(args.json, "w") as f:
+            json.dump(data, f, indent=1)
+    print_table(data)
+    plot(data, args.png)
+    print("\nwrote %s and %s" % (os.path.relpath(args.json, ROOT), os.path.relpath(args.png, ROOT)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
