@@ -49,6 +49,12 @@ for target in "${TARGETS[@]}"; do
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/$target-" "${extra[@]}" \
       ${FUZZ_FLAGS:-} "$work" "native/fuzz/corpus/$corpus" "native/fuzz/regressions/$corpus"; then
     echo "fuzz.sh: fuzz_$target failed; the input is in $artifacts/ (see docs/TESTING.md)" >&2
+    # A CI machine's files are gone with it: the log keeps the inputs
+    # (recover one with `base64 -d > input`).
+    for f in "$artifacts/$target"-*; do
+      [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] || continue
+      echo "fuzz.sh: $f, base64: $(base64 -w0 "$f")" >&2
+    done
     status=1
     break
   fi
