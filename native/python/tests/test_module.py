@@ -122,3 +122,27 @@ def test_unreadable_files_raise_value_error(tmp_path):
         pv.read_vdb(str(bad))
     with pytest.raises(ValueError, match="no such file"):
         pv.read_vdb(str(tmp_path / "none.vdb"))
+
+
+def test_watering_moves_soluble_pigment_and_its_medium(tmp_path):
+    strokes = [{"tool": "pencil", "pencil": "wet", "pressure": 0.7, "points": [[40, y], [200, y + 1]]}
+               for y in range(80, 112, 3)]
+    doc = dict(SMALL, pencils={"wet": {"color": "#3050c0", "water_soluble": 0.75, "binder": 0.4}},
+               operations=strokes)
+    dry = pv.draw(json.dumps(doc))
+    amount = dry.pigment()
+    # Solubility and binder ride along extensively: amount x the pencil's value.
+    np.testing.assert_allclose(dry.pigment_soluble(), 0.75 * amount, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(dry.pigment_binder(), 0.4 * amount, rtol=1e-5, atol=1e-6)
+    water = {"tool": "water", "width": 30, "points": [[30, 95], [250, 95]]}
+    wet = pv.draw(json.dumps(dict(doc, operations=strokes + [water])))
+    moved = wet.pigment()
+    assert not np.array_equal(moved, amount)
+    # Downstream of the patch (x > 205) the paper was white and holds pigment now.
+    assert amount[205:, 80:112].sum() < 0.5 < moved[205:, 80:112].sum()
+    np.testing.assert_allclose(wet.pigment_soluble(), 0.75 * moved, rtol=1e-4, atol=1e-5)
+    path = str(tmp_path / "wet.vdb")
+    pv.write_vdb(wet, path)
+    back = pv.read_vdb(path)
+    assert np.array_equal(back.pigment_soluble(), wet.pigment_soluble())
+    assert np.array_equal(back.pigment_binder(), wet.pigment_binder())

@@ -1,0 +1,36 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Puts images of one size side by side with a thin white gap (OIIO)."""
+import argparse
+
+import numpy as np
+import OpenImageIO as oiio
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("images", nargs="+")
+    ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--gap", type=int, default=8)
+    args = ap.parse_args()
+    pixels = []
+    for path in args.images:
+        buf = oiio.ImageBuf(path)
+        if buf.has_error:
+            raise SystemExit("%s: %s" % (path, buf.geterror()))
+        pixels.append(buf.get_pixels(oiio.FLOAT)[:, :, :3])
+    if len({p.shape for p in pixels}) != 1:
+        raise SystemExit("images differ in size: %s" % [p.shape for p in pixels])
+    gap = np.ones((pixels[0].shape[0], args.gap, 3), dtype=np.float32)
+    row = [pixels[0]]
+    for p in pixels[1:]:
+        row += [gap, p]
+    image = np.concatenate(row, axis=1)
+    out = oiio.ImageBuf(oiio.ImageSpec(image.shape[1], image.shape[0], 3, oiio.UINT8))
+    out.set_pixels(oiio.ROI(), image)
+    if not out.write(args.output):
+        raise SystemExit("%s: %s" % (args.output, out.geterror()))
+
+
+if __name__ == "__main__":
+    main()
