@@ -163,7 +163,14 @@ def main():
     print("| work | budget | measured | peak RSS | verdict |")
     print("|---|---|---|---|---|")
     for r in results:
-        print("| %s | %s | %s | %s | %s |" % (r["work"], r["budget"], r["measured"], r["rss"], r["verdict"]))
+        work = r["work"]
+        if r.get("benchmark"):
+            work += " (`%s %s`)" % (r["binary"], r["benchmark"].replace("/real_time", ""))
+        elif r.get("oda"):
+            work += " (`oda_vs_scipy.py`)"
+        elif r.get("cycles") and "wall_s" in r:
+            work += " (`pencilvox render --preset scan`)"
+        print("| %s | %s | %s | %s | %s |" % (work, r["budget"], r["measured"], r["rss"], r["verdict"]))
     print()
     print("Before: %s." % start_line)
     print("After: %s." % end_line)
