@@ -16,6 +16,9 @@ for _p in (HERE, ADDON_PARENT):
 
 import standin_canvas  # noqa: E402
 
+# workflow/ runs in a Blender of its own (test_workflow.py); ui/ under xvfb-run (ctest blender_ui).
+collect_ignore = ["workflow", "ui"]
+
 
 def pytest_addoption(parser):
     parser.addoption("--pencilvox-cli", default=None, help="solver CLI making the test canvas")

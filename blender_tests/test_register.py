@@ -1,10 +1,17 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """(a) The add-on registers and unregisters cleanly."""
 import bpy
+import pytest
 
-OPERATORS = ("import_vdb", "reload_vdb", "setup_render")
+OPERATORS = ("import_vdb", "reload_vdb", "setup_render", "new_drawing", "use_tool", "pencil_add",
+             "pencil_remove", "import_document", "export_document", "bake", "bake_cancel",
+             "restore_canvas", "preview", "render")
 TYPES = ("PENCILVOX_OT_import_vdb", "PENCILVOX_OT_reload_vdb", "PENCILVOX_OT_setup_render",
-         "PENCILVOX_PT_canvas")
+         "PENCILVOX_OT_new_drawing", "PENCILVOX_OT_bake", "PENCILVOX_OT_preview",
+         "PENCILVOX_OT_import_document", "PENCILVOX_OT_export_document",
+         "PENCILVOX_PT_main", "PENCILVOX_PT_paper", "PENCILVOX_PT_pencils", "PENCILVOX_PT_tools",
+         "PENCILVOX_PT_canvas", "PENCILVOX_UL_pencils", "PencilvoxSettings", "PencilvoxPencil",
+         "PencilvoxPreferences")
 
 
 def _operator_exists(name):
@@ -17,6 +24,11 @@ def _operator_exists(name):
 
 def _import_menu_funcs():
     draw = bpy.types.TOPBAR_MT_file_import.draw
+    return list(getattr(draw, "_draw_funcs", []))
+
+
+def _export_menu_funcs():
+    draw = bpy.types.TOPBAR_MT_file_export.draw
     return list(getattr(draw, "_draw_funcs", []))
 
 
@@ -48,6 +60,7 @@ def test_register_unregister_register_again():
     import pencilvox
     handlers_before = _handler_counts()
     menu_before = len(_import_menu_funcs())
+    export_before = len(_export_menu_funcs())
     nothing = {"operators": [], "types": [], "menu": False, "scene_prop": False, "classes": []}
     assert _state(pencilvox) == nothing
 
@@ -60,11 +73,16 @@ def test_register_unregister_register_again():
             assert s["menu"] and s["scene_prop"]
             assert s["classes"] == [c.__name__ for c in pencilvox.classes]
             assert bpy.context.scene.pencilvox.preset == "scan"
-            assert len(_import_menu_funcs()) == menu_before + 1
+            assert len(_import_menu_funcs()) == menu_before + 2       # canvas .vdb, drawing .json
+            assert len(_export_menu_funcs()) == export_before + 1
+            assert pencilvox.drawing.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post
+            assert len(bpy.app.handlers.load_post) == handlers_before["load_post"] + 1
+            assert len(bpy.app.handlers.save_pre) == handlers_before["save_pre"] + 1
         finally:
             pencilvox.unregister()
         assert _state(pencilvox) == nothing
         assert len(_import_menu_funcs()) == menu_before
+        assert len(_export_menu_funcs()) == export_before
         assert _handler_counts() == handlers_before
 
 
@@ -81,3 +99,14 @@ def test_panel_draws_without_error(addon):
     # operators must not raise on an empty scene.
     assert not bpy.ops.pencilvox.reload_vdb.poll()
     assert not bpy.ops.pencilvox.setup_render.poll()
+    assert not bpy.ops.pencilvox.render.poll()
+    assert not bpy.ops.pencilvox.bake_cancel.poll()
+    assert bpy.ops.pencilvox.bake.poll()
+
+
+def test_without_the_solver_bake_is_an_error_report(addon):
+    if addon.native() is not None:
+        return
+    with pytest.raises(RuntimeError, match="_pencilvox"):
+        bpy.ops.pencilvox.bake()
+    assert "_pencilvox" in bpy.context.scene.pencilvox.bake.status

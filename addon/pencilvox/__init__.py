@@ -13,8 +13,8 @@ bl_info = {
     "author": "Pencilvox developers",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "File > Import > Pencilvox canvas (.vdb); View3D > Sidebar > Pencilvox",
-    "description": "Volumetric colored-pencil canvases: import, shade and render with Cycles",
+    "location": "View3D > Sidebar > Pencilvox; File > Import / Export > Pencilvox drawing (.json)",
+    "description": "Volumetric colored-pencil drawing: Grease Pencil strokes baked on a voxel paper, rendered with Cycles",
     "category": "Import-Export",
 }
 
@@ -24,8 +24,14 @@ except ImportError:  # plain Python: only pencilvox.core
     bpy = None
 
 
+_NATIVE_OVERRIDE = {"module": None}
+
+
 def native():
-    """The native _pencilvox module shipped inside the package, or None."""
+    """The native _pencilvox module: the one shipped inside the package, else
+    one set with ``set_native()`` (tests, development), or None."""
+    if _NATIVE_OVERRIDE["module"] is not None:
+        return _NATIVE_OVERRIDE["module"]
     try:
         from . import _pencilvox
     except ImportError:
@@ -33,29 +39,76 @@ def native():
     return _pencilvox
 
 
+def set_native(module):
+    """Use this _pencilvox module (None: back to the packaged one)."""
+    _NATIVE_OVERRIDE["module"] = module
+
+
 if bpy is not None:
     if "operators" in locals():  # add-on re-enabled / F3 "Reload Scripts"
         import importlib
-        for _m in (properties, shading, volumes, scene_setup, operators, ui):  # noqa: F821
+        for _m in (properties, prefs, shading, volumes, scene_setup, operators, drawing,  # noqa: F821
+                   drawing_ops, bake, ui):  # noqa: F821
             importlib.reload(_m)
-    from . import properties, shading, volumes, scene_setup, operators, ui
+    from . import properties, prefs, shading, volumes, scene_setup, operators, drawing, drawing_ops, bake, ui
+    from bpy.app.handlers import persistent
 
-    classes = [
-        properties.PencilvoxSettings,
+    classes = (properties.CLASSES + [
+        prefs.PencilvoxPreferences,
         operators.PENCILVOX_OT_import_vdb,
         operators.PENCILVOX_OT_reload_vdb,
         operators.PENCILVOX_OT_setup_render,
-        ui.PENCILVOX_PT_canvas,
-    ]
+    ] + drawing_ops.CLASSES + bake.CLASSES + ui.CLASSES)
+
+    @persistent
+    def _on_load(_dummy=None):
+        """After opening a .blend: forget canvases of the previous file and say
+        when a scene's canvas cache is missing (Rebuild in the panel)."""
+        from .core import bake_job
+        bake_job.forget_canvas()
+        for scene in bpy.data.scenes:
+            try:
+                if bake.canvas_missing(scene):
+                    scene.pencilvox.bake.status = "Canvas cache missing: press Rebuild Canvas"
+            except AttributeError:
+                pass
+
+    @persistent
+    def _on_save(*_args):
+        """Saving the .blend flushes canvases that are ahead of their canvas.vdb."""
+        from .core import bake_job
+        pv = native()
+        if pv is not None:
+            try:
+                bake_job.flush_canvases(pv)
+            except Exception as exc:   # a save must not fail because of the cache
+                print("Pencilvox: could not write the canvas cache: %s" % exc)
+
+    HANDLERS = (("depsgraph_update_post", drawing.on_depsgraph_update), ("load_post", _on_load),
+                ("save_pre", _on_save))
+    MENUS = ((lambda: bpy.types.TOPBAR_MT_file_import, operators.menu_func_import),
+             (lambda: bpy.types.TOPBAR_MT_file_import, drawing_ops.menu_import),
+             (lambda: bpy.types.TOPBAR_MT_file_export, drawing_ops.menu_export))
 
     def register():
         for cls in classes:
             bpy.utils.register_class(cls)
         bpy.types.Scene.pencilvox = bpy.props.PointerProperty(type=properties.PencilvoxSettings)
-        bpy.types.TOPBAR_MT_file_import.append(operators.menu_func_import)
+        for menu, func in MENUS:
+            menu().append(func)
+        for name, func in HANDLERS:
+            getattr(bpy.app.handlers, name).append(func)
 
     def unregister():
-        bpy.types.TOPBAR_MT_file_import.remove(operators.menu_func_import)
+        bake.cancel_running()
+        for name, func in HANDLERS:
+            handlers = getattr(bpy.app.handlers, name)
+            while func in handlers:
+                handlers.remove(func)
+        for menu, func in reversed(MENUS):
+            menu().remove(func)
         del bpy.types.Scene.pencilvox
         for cls in reversed(classes):
             bpy.utils.unregister_class(cls)
+        from .core import bake_job
+        bake_job.forget_canvas()

@@ -1,14 +1,208 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Sidebar panel (View3D > Sidebar > Pencilvox)."""
+"""The "Pencilvox" tab of the 3D View sidebar.
+
+Pencilvox       draw on the sheet, tool buttons, Bake / Preview / Render, status
+  Paper         preset, size, depth, seed, voxel size
+    Fibers and Talc   the preset's primitives, overridable
+  Pencils       the palette
+  Tools         pencil, water and eraser settings for new strokes
+  Canvas        import a .vdb, shading, render preset
+"""
 import bpy
 
+from . import bake, drawing
+from .core import gp_strokes as gs
 
-class PENCILVOX_PT_canvas(bpy.types.Panel):
-    bl_idname = "PENCILVOX_PT_canvas"
-    bl_label = "Canvas"
+
+def _wrapped(col, text, context):
+    """Labels of a long line, wrapped to the sidebar's width."""
+    import textwrap
+    scale = context.preferences.system.ui_scale
+    width = context.region.width if context.region is not None else 300
+    chars = max(16, int(width / (6.5 * scale)) - 2)
+    for line in textwrap.wrap(text, chars):
+        col.label(text=line)
+
+
+class _Panel:
     bl_space_type = 'VIEW_3D'
     bl_region_type = 'UI'
     bl_category = "Pencilvox"
+
+
+# How often the main panel was drawn: the UI test learns from it that the
+# sidebar shows the Pencilvox tab (Blender 3.4 has no API for the active tab).
+DRAWN = {"main": 0}
+
+
+class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_main"
+    bl_label = "Pencilvox"
+
+    def draw(self, context):
+        DRAWN["main"] += 1
+        layout = self.layout
+        scene = context.scene
+        s = scene.pencilvox
+        ob = drawing.find_drawing(scene)
+        if ob is None:
+            col = layout.column()
+            col.scale_y = 1.4
+            col.operator("pencilvox.new_drawing", text="Draw on the Sheet", icon='GREASEPENCIL')
+            layout.label(text="Set the paper and pencils below, then draw.", icon='INFO')
+        else:
+            active = ob.data.layers.active.info if ob.data.layers.active else ""
+            row = layout.row(align=True)
+            for tool, icon in (("pencil", 'GREASEPENCIL'), ("water", 'MOD_FLUIDSIM'),
+                               ("eraser", 'BRUSH_DATA')):
+                row.operator("pencilvox.use_tool", text=tool.title(), icon=icon,
+                             depress=active == gs.LAYER_NAMES[tool]).tool = tool
+            counts = drawing.stroke_counts(ob)
+            total = sum(counts.values())
+            layout.label(text="%d strokes, %d baked" % (total, s.bake.baked_operations), icon='STROKE')
+        if s.bake.is_baking or bake.running_job() is not None:
+            col = layout.column(align=True)
+            col.prop(s.bake, "progress", text="Baking", slider=True)
+            col.operator("pencilvox.bake_cancel", text="Cancel (Esc)", icon='CANCEL')
+        else:
+            col = layout.column()
+            col.scale_y = 1.5
+            col.operator("pencilvox.bake", text="Bake", icon='RENDER_STILL')
+        row = layout.row(align=True)
+        row.operator("pencilvox.preview", text="Preview", icon='IMAGE_DATA')
+        row.operator("pencilvox.render", text="Render", icon='RENDER_ANIMATION')
+        if bake.canvas_missing(scene):
+            box = layout.box()
+            box.label(text="The canvas cache is missing", icon='ERROR')
+            box.operator("pencilvox.restore_canvas", icon='FILE_REFRESH')
+        if s.bake.status:
+            _wrapped(layout.column(align=True), s.bake.status, context)
+
+
+class PENCILVOX_PT_paper(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_paper"
+    bl_label = "Paper"
+    bl_parent_id = "PENCILVOX_PT_main"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        sh = context.scene.pencilvox.sheet
+        layout.prop(sh, "preset")
+        col = layout.column(align=True)
+        col.prop(sh, "size_x", text="Size X")
+        col.prop(sh, "size_y", text="Y")
+        layout.prop(sh, "depth")
+        layout.prop(sh, "voxel_size_mm", text="Voxel (mm)")
+        layout.prop(sh, "seed")
+        layout.label(text="Sheet: %.1f x %.1f mm" % (sh.size_x * sh.voxel_size_mm,
+                                                      sh.size_y * sh.voxel_size_mm))
+        layout.prop(context.scene.pencilvox, "paper", text="Color")
+
+
+class PENCILVOX_PT_paper_fibers(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_paper_fibers"
+    bl_label = "Fibers and Talc"
+    bl_parent_id = "PENCILVOX_PT_paper"
+    bl_options = {'DEFAULT_CLOSED'}
+
+    def draw(self, context):
+        from .core import drawing_doc as dd
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        sh = context.scene.pencilvox.sheet
+        layout.prop(sh, "custom_fibers")
+        col = layout.column(align=True)
+        col.active = sh.custom_fibers
+        for f in dd.FIBER_FIELDS:
+            col.prop(sh.fibers, f[0])
+        layout.prop(sh, "custom_talc")
+        col = layout.column(align=True)
+        col.active = sh.custom_talc
+        for f in dd.TALC_FIELDS:
+            col.prop(sh.talc, f[0])
+
+
+class PENCILVOX_UL_pencils(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
+        row = layout.row(align=True)
+        if item.color_mode == 'COLOR':
+            sub = row.row()
+            sub.ui_units_x = 1.2
+            sub.prop(item, "color", text="")
+        else:
+            row.label(text="", icon='SHADING_TEXTURE')
+        row.prop(item, "name", text="", emboss=False)
+        if item.water_soluble > 0.0:
+            row.label(text="", icon='MOD_FLUIDSIM')
+
+
+class PENCILVOX_PT_pencils(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_pencils"
+    bl_label = "Pencils"
+    bl_parent_id = "PENCILVOX_PT_main"
+
+    def draw(self, context):
+        layout = self.layout
+        s = context.scene.pencilvox
+        row = layout.row()
+        row.template_list("PENCILVOX_UL_pencils", "", s, "pencils", s, "active_pencil", rows=3)
+        col = row.column(align=True)
+        col.operator("pencilvox.pencil_add", text="", icon='ADD')
+        col.operator("pencilvox.pencil_remove", text="", icon='REMOVE')
+        if not (0 <= s.active_pencil < len(s.pencils)):
+            layout.label(text="Add a pencil to draw with", icon='INFO')
+            return
+        p = s.pencils[s.active_pencil]
+        col = layout.column()
+        col.use_property_split = True
+        col.use_property_decorate = False
+        col.row().prop(p, "color_mode", expand=True)
+        if p.color_mode == 'KS':
+            col.prop(p, "k")
+            col.prop(p, "s")
+        else:
+            col.prop(p, "color" if p.color_mode == 'COLOR' else "pigment")
+        col.prop(p, "hardness", slider=True)
+        col.prop(p, "binder", slider=True)
+        col.prop(p, "water_soluble", slider=True)
+
+
+class PENCILVOX_PT_tools(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_tools"
+    bl_label = "Tools"
+    bl_parent_id = "PENCILVOX_PT_main"
+    bl_options = {'DEFAULT_CLOSED'}
+
+    def draw(self, context):
+        layout = self.layout
+        s = context.scene.pencilvox
+        layout.label(text="Stroke width = brush radius (1 = one voxel)", icon='INFO')
+        for title, icon, tool, extra in (
+                ("Pencil", 'GREASEPENCIL', s.pencil_tool, ("attach",)),
+                ("Water", 'MOD_FLUIDSIM', s.water_tool, ("water", "thickness", "speed", "kernel_length")),
+                ("Eraser", 'BRUSH_DATA', s.eraser_tool, ("softness", "aspect", "angle_deg"))):
+            box = layout.box()
+            box.label(text=title, icon=icon)
+            col = box.column(align=True)
+            col.use_property_split = True
+            col.use_property_decorate = False
+            col.prop(tool, "use_pressure")
+            if tool.use_pressure:
+                col.prop(tool, "pressure_factor")
+            else:
+                col.prop(tool, "pressure")
+            for name in extra:
+                col.prop(tool, name)
+
+
+class PENCILVOX_PT_canvas(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_canvas"
+    bl_label = "Canvas"
+    bl_parent_id = "PENCILVOX_PT_main"
+    bl_options = {'DEFAULT_CLOSED'}
 
     def draw(self, context):
         layout = self.layout
@@ -16,7 +210,6 @@ class PENCILVOX_PT_canvas(bpy.types.Panel):
         layout.operator("pencilvox.import_vdb", icon='IMPORT')
         layout.operator("pencilvox.reload_vdb", icon='FILE_REFRESH')
         col = layout.column(align=True)
-        col.prop(settings, "paper")
         col.prop(settings, "paper_density")
         col.prop(settings, "pigment_strength")
         col = layout.column(align=True)
@@ -25,3 +218,7 @@ class PENCILVOX_PT_canvas(bpy.types.Panel):
         col.prop(settings, "samples")
         col.prop(settings, "resolution_x")
         layout.operator("pencilvox.setup_render", icon='SCENE')
+
+
+CLASSES = [PENCILVOX_PT_main, PENCILVOX_PT_paper, PENCILVOX_PT_paper_fibers, PENCILVOX_UL_pencils,
+           PENCILVOX_PT_pencils, PENCILVOX_PT_tools, PENCILVOX_PT_canvas]

@@ -52,11 +52,20 @@ def test_incremental_bakes_equal_a_full_bake(tmp_path):
     first = dd.build_document(PAPER, 9, PENCILS, _ops(4))
     job = _run(dd.plan_bake(None, first), tmp_path)
     assert job.paper_rewritten and os.path.isfile(job.canvas_path) and os.path.isfile(job.pigment_path)
+    assert not bj.is_dirty(job.canvas_path)
+    canvas_mtime = os.path.getmtime(job.canvas_path)
     second = dd.build_document(PAPER, 9, PENCILS, _ops(4) + _ops(3, "Blue", 30))
     plan = dd.plan_bake(bj.baked_document(pv, str(tmp_path)), second)
     assert plan.kind == "continue" and plan.new_operations == 3
     job = _run(plan, tmp_path)
     assert not job.paper_rewritten
+    # Incremental bakes rewrite only pigment.vdb; canvas.vdb waits for a flush (.blend save).
+    assert os.path.getmtime(job.canvas_path) == canvas_mtime and bj.is_dirty(job.canvas_path)
+    full2 = pv.draw(dd.dumps(second))
+    _same(bj.cached_canvas(job.canvas_path), full2)
+    assert bj.flush_canvases(pv) == [os.path.abspath(job.canvas_path)]
+    assert not bj.is_dirty(job.canvas_path)
+    _same(pv.read_vdb(job.canvas_path), full2)
     # A third bake after a restart: the canvas comes from canvas.vdb.
     bj.forget_canvas()
     third = dd.build_document(PAPER, 9, PENCILS, _ops(4) + _ops(3, "Blue", 30) + _ops(2, "Red", 50))
@@ -64,12 +73,19 @@ def test_incremental_bakes_equal_a_full_bake(tmp_path):
     assert plan.kind == "continue" and plan.new_operations == 2
     bj.forget_canvas()
     _run(plan, tmp_path)
-    inc = pv.read_vdb(os.path.join(str(tmp_path), bj.CANVAS_FILE))
+    inc = bj.cached_canvas(job.canvas_path)
     full = pv.draw(dd.dumps(third))
     _same(inc, full)
     assert full.total_pigment() > 0
     assert json.loads(inc.document)["operations"] == dd.normalized(third)["operations"]
     assert dd.plan_bake(json.loads(inc.document), third).kind == "none"
+    # A restart without a flush: canvas.vdb is behind, the bake continues from it.
+    bj.forget_canvas()
+    plan = dd.plan_bake(bj.baked_document(pv, str(tmp_path)), third)
+    assert plan.kind == "continue" and plan.new_operations == 2
+    bj.forget_canvas()
+    _run(plan, tmp_path)
+    _same(bj.cached_canvas(job.canvas_path), full)
 
 
 def test_cancel_keeps_the_previous_result(tmp_path):

@@ -10,9 +10,14 @@ thread when the job is done.
 Files (DESIGN 7), all in one cache folder and written only when a bake
 succeeds (each atomically, by the solver):
 * ``canvas.vdb``: the whole canvas (paper and pigment grids, the document in
-  its metadata).  The paper volume object shows it; the next bake continues
-  from it when the canvas is not in memory (Blender restarted).
-* ``pigment.vdb``: the pigment grids only, small: the pigment volume object.
+  its metadata).  The paper volume object shows it.  It is written by full
+  bakes and flushed when the .blend is saved (``flush_canvases``), not by
+  every incremental bake: the paper grids never change after the paper is
+  made, and a big sheet's file takes seconds to write.  A canvas.vdb behind
+  the drawing is continued from (its operations are the drawing's first
+  ones), so the next bake after a restart still applies only what is new.
+* ``pigment.vdb``: the pigment grids only, small, written by every bake: the
+  pigment volume object.
 
 A cancelled or failed bake leaves both files as they were and drops the
 in-memory canvas it was continuing (continue_drawing works in place), so the
@@ -36,11 +41,33 @@ def cached_canvas(canvas_path):
     return _CANVASES.get(os.path.abspath(canvas_path))
 
 
+# Canvases in memory that are ahead of their canvas.vdb.
+_DIRTY = set()
+
+
 def forget_canvas(canvas_path=None):
     if canvas_path is None:
         _CANVASES.clear()
+        _DIRTY.clear()
     else:
         _CANVASES.pop(os.path.abspath(canvas_path), None)
+        _DIRTY.discard(os.path.abspath(canvas_path))
+
+
+def is_dirty(canvas_path):
+    return os.path.abspath(canvas_path) in _DIRTY
+
+
+def flush_canvases(pv):
+    """Write every in-memory canvas that is ahead of its canvas.vdb; returns the paths."""
+    written = []
+    for path in sorted(_DIRTY):
+        d = _CANVASES.get(path)
+        if d is not None:
+            pv.write_vdb(d, path)
+            written.append(path)
+    _DIRTY.clear()
+    return written
 
 
 def canvas_paths(cache_dir):
@@ -136,7 +163,7 @@ class BakeJob:
                     pv.continue_drawing(d, drawing_doc.dumps(ops_doc), self.progress)
             elif plan.kind == "continue":
                 d = cached_canvas(self.canvas_path)
-                forget_canvas(self.canvas_path)      # modified in place: not valid until done
+                _CANVASES.pop(os.path.abspath(self.canvas_path), None)   # modified in place: not valid until done
                 if d is None:
                     self.stage = "reading"
                     d = pv.read_vdb(self.canvas_path)
@@ -148,10 +175,15 @@ class BakeJob:
             if self.progress.cancelled:
                 raise pv.Cancelled("cancelled")
             self.stage = "writing"
-            pv.write_vdb(d, self.canvas_path)
+            key = os.path.abspath(self.canvas_path)
+            if plan.kind == "full" or not os.path.isfile(self.canvas_path):
+                pv.write_vdb(d, self.canvas_path)
+                _DIRTY.discard(key)
+            else:
+                _DIRTY.add(key)
             pv.write_pigment_vdb(d, self.pigment_path)
             self.document = d.document
-            _CANVASES[os.path.abspath(self.canvas_path)] = d
+            _CANVASES[key] = d
             self.stage = "done"
         except pv.Cancelled:
             self.cancelled = True

@@ -105,9 +105,10 @@ def _srgb_encode(linear):
     return 12.92 * linear if linear <= 0.0031308 else 1.055 * linear ** (1 / 2.4) - 0.055
 
 
-def pigment_display_srgb(pigment: str):
-    """sRGB color of a thick layer of a named pigment (KM R_inf), for the palette swatch."""
-    k, s = PIGMENTS[pigment]
+def pigment_display_srgb(pigment):
+    """sRGB color of a thick layer of a named pigment, or of (K, S), (KM R_inf),
+    for the palette swatch."""
+    k, s = PIGMENTS[pigment] if isinstance(pigment, str) else pigment
     out = []
     for kc, sc in zip(k, s):
         q = kc / max(sc, 1e-6)
@@ -141,12 +142,20 @@ def paper_dict(preset="table1-1", size=(512, 384), depth=6, voxel_size_mm=0.02,
     return paper
 
 
-def pencil_dict(color=None, pigment=None, hardness=0.5, binder=0.5, water_soluble=0.0) -> Dict:
-    """A document pencil from a color (sRGB triple or '#rrggbb') or a named pigment."""
-    if (color is None) == (pigment is None):
-        raise ValueError("a pencil needs exactly one of color and pigment")
+def pencil_dict(color=None, pigment=None, hardness=0.5, binder=0.5, water_soluble=0.0,
+                k=None, s=None) -> Dict:
+    """A document pencil from a color (sRGB triple or '#rrggbb'), a named
+    pigment, or explicit Kubelka-Munk ``k`` and ``s`` (RGB triples)."""
+    if sum(x is not None for x in (color, pigment, k)) != 1 or ((k is None) != (s is None)):
+        raise ValueError("a pencil needs exactly one of color, pigment, or k and s")
     out = {}
-    if pigment is not None:
+    if k is not None:
+        for key, v in (("k", k), ("s", s)):
+            vals = [clean(c) for c in v]
+            if len(vals) != 3 or not all(0.0 <= c <= 1000.0 for c in vals):
+                raise ValueError("pencil %s must be 3 numbers in [0, 1000], got %r" % (key, v))
+            out[key] = vals
+    elif pigment is not None:
         if pigment not in PIGMENTS:
             raise ValueError("unknown pigment %r" % (pigment,))
         out["pigment"] = pigment
@@ -252,3 +261,58 @@ def plan_bake(baked: Optional[Dict], new: Dict) -> BakePlan:
     cont["operations"] = tail
     return BakePlan("continue", cont, len(tail), len(ops),
                     "%d new stroke%s" % (len(tail), "" if len(tail) == 1 else "s"))
+
+
+# -- imported documents --------------------------------------------------------
+
+PENCIL_DEFAULTS = {"hardness": 0.5, "binder": 0.5, "water_soluble": 0.0}
+
+
+def paper_settings(paper: Dict) -> Dict:
+    """What the sidebar can show of a document's paper: preset, size, depth,
+    voxel size, seed-free; fiber / talc overrides (None when absent)."""
+    preset = paper.get("preset", "table1-1")
+    size = next((p[2] for p in PAPER_PRESETS if p[0] == preset), (2048, 1536))
+    fiber_keys = {f[0] for f in FIBER_FIELDS}
+    talc_keys = {f[0] for f in TALC_FIELDS}
+    return {"preset": preset, "size": tuple(paper.get("size", size)), "depth": paper.get("depth", 6),
+            "voxel_size_mm": paper.get("voxel_size_mm", 0.02),
+            "fibers": {k: v for k, v in paper.get("pulp", {}).items() if k in fiber_keys} or None,
+            "talc": {k: v for k, v in paper.get("talc", {}).items() if k in talc_keys} or None}
+
+
+def merge_paper(model: Dict, imported: Optional[Dict]) -> Dict:
+    """The imported paper, verbatim (it may hold fields the sidebar does not
+    show), while the sidebar still says the same; else the sidebar's paper."""
+    if imported is None:
+        return model
+    s = paper_settings(imported)
+    try:
+        projected = paper_dict(s["preset"], s["size"], s["depth"], s["voxel_size_mm"],
+                               fibers=s["fibers"], talc=s["talc"])
+    except ValueError:
+        return model
+    if normalized(projected) == normalized(_model_without_defaults(model, s)):
+        return dict(imported)
+    return model
+
+
+def _model_without_defaults(model, s):
+    # The sidebar writes every fiber / talc field when "custom" is on; the
+    # imported paper may give only some: compare only those.
+    m = dict(model)
+    for key, given in (("pulp", s["fibers"]), ("talc", s["talc"])):
+        if key in m and given:
+            m[key] = {k: v for k, v in m[key].items() if k in given}
+    return m
+
+
+def pencil_equivalent(a: Dict, b: Dict) -> bool:
+    """Two document pencils that draw the same (defaults filled in)."""
+    def full(p):
+        q = dict(PENCIL_DEFAULTS)
+        q.update(p)
+        if "color" in q:
+            q["color"] = q["color"].lower()
+        return normalized(q)
+    return full(a) == full(b)

@@ -1,0 +1,375 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The Grease Pencil drawing: creating it, its palette materials, reading its
+strokes (bpy side of core/gp_strokes.py) and the drawing-order log.
+
+The drawing is a GPv2 object aligned with the sheet: at the sheet's origin,
+just above the paper, scaled (with its pixel factor) so that line width 1 is
+one voxel; one layer per tool (Pencil, Water, Eraser), a locked "Sheet"
+layer with the sheet's outline and, after an import, a locked "Imported"
+layer showing the imported document's strokes.  Each palette pencil has a
+Grease Pencil material "PV <name>" carrying ``pencilvox_pencil``: a stroke's
+material is its pencil.
+"""
+import json
+
+import bpy
+import numpy as np
+from bpy.app.handlers import persistent
+from mathutils import Matrix
+
+from .core import drawing_doc as dd
+from .core import gp_strokes as gs
+
+DRAWING_NAME = "Pencilvox Drawing"
+MATERIAL_PREFIX = "PV "
+ORDER_KEY = "pencilvox_order"
+SHEET_MATERIAL = "PV Sheet outline"
+TOOL_MATERIALS = {"water": ("PV Water", (0.25, 0.55, 1.0, 0.6)),
+                  "eraser": ("PV Eraser", (1.0, 0.55, 0.8, 0.6))}
+
+
+def _srgb_to_linear(c):
+    c = min(1.0, max(0.0, float(c)))
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
+def matrix_tuple(m):
+    return tuple(tuple(float(m[i][j]) for j in range(4)) for i in range(4))
+
+
+def voxel_size_m(scene):
+    return scene.pencilvox.sheet.voxel_size_mm / 1000.0
+
+
+def is_drawing(ob):
+    return ob is not None and ob.type == 'GPENCIL' and bool(ob.get("pencilvox_drawing"))
+
+
+def find_drawing(scene):
+    ob = scene.pencilvox.drawing
+    if is_drawing(ob) and ob.name in scene.objects:
+        return ob
+    for ob in scene.objects:
+        if is_drawing(ob):
+            return ob
+    return None
+
+
+def sheet_matrix(scene):
+    ob = scene.pencilvox.paper_object
+    if ob is not None and ob.name in scene.objects:
+        return matrix_tuple(ob.matrix_world)
+    return gs.IDENTITY
+
+
+# -- palette ------------------------------------------------------------------
+
+def ensure_default_palette(scene):
+    s = scene.pencilvox
+    if len(s.pencils):
+        return
+    for name, rgb, hardness, binder, soluble in dd.DEFAULT_PALETTE:
+        p = s.pencils.add()
+        p.name = name
+        p.color = rgb
+        p.hardness, p.binder, p.water_soluble = hardness, binder, soluble
+
+
+def unique_pencil_name(scene, base="Pencil"):
+    names = {p.name for p in scene.pencilvox.pencils}
+    if base not in names:
+        return base
+    i = 2
+    while "%s %d" % (base, i) in names:
+        i += 1
+    return "%s %d" % (base, i)
+
+
+def _gp_material(name, rgba, pencil=None):
+    mat = bpy.data.materials.get(name)
+    if mat is None or not mat.is_grease_pencil:
+        mat = bpy.data.materials.new(name)
+        bpy.data.materials.create_gpencil_data(mat)
+    mat.grease_pencil.color = rgba
+    mat.grease_pencil.show_fill = False
+    if pencil is not None:
+        mat["pencilvox_pencil"] = pencil
+    return mat
+
+
+def pencil_material(pencil):
+    rgb = pencil.display_srgb()
+    return _gp_material(MATERIAL_PREFIX + pencil.name,
+                        tuple(_srgb_to_linear(c) for c in rgb) + (1.0,), pencil.name)
+
+
+def _slot_index(ob, mat):
+    for i, slot in enumerate(ob.material_slots):
+        if slot.material == mat:
+            return i
+    ob.data.materials.append(mat)
+    return len(ob.material_slots) - 1
+
+
+def sync_palette_materials(scene):
+    """Give every palette pencil its material on the drawing (color follows the palette)."""
+    ob = find_drawing(scene)
+    for p in scene.pencilvox.pencils:
+        mat = pencil_material(p)
+        if ob is not None:
+            _slot_index(ob, mat)
+
+
+def select_active_pencil(scene):
+    s = scene.pencilvox
+    ob = find_drawing(scene)
+    if ob is None or not (0 <= s.active_pencil < len(s.pencils)):
+        return
+    mat = pencil_material(s.pencils[s.active_pencil])
+    ob.active_material_index = _slot_index(ob, mat)
+    layer = ob.data.layers.get(gs.LAYER_NAMES["pencil"])
+    if layer is not None:
+        ob.data.layers.active = layer
+
+
+def pencil_of_material(mat, palette):
+    """(pencil name, document pencil or None when it is a palette pencil)."""
+    if mat is None:
+        return None, None
+    name = mat.get("pencilvox_pencil") or mat.name
+    if name in palette:
+        return name, None
+    if mat.name.startswith(MATERIAL_PREFIX) and mat.name[len(MATERIAL_PREFIX):] in palette:
+        return mat.name[len(MATERIAL_PREFIX):], None
+    # A material the palette does not know: a pencil of its color, default lead.
+    col = mat.grease_pencil.color if mat.grease_pencil else (0.0, 0.0, 0.0, 1.0)
+    srgb = [_linear_to_srgb(c) for c in col[:3]]
+    return mat.name, dd.pencil_dict(color=srgb)
+
+
+def _linear_to_srgb(c):
+    c = min(1.0, max(0.0, float(c)))
+    return 12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
+
+
+# -- creating the drawing -------------------------------------------------------
+
+def _frame(layer, number=None):
+    if layer.frames:
+        return layer.active_frame or layer.frames[0]
+    return layer.frames.new(number if number is not None else bpy.context.scene.frame_current)
+
+
+def _outline(gpd, scene, ob):
+    s = scene.pencilvox.sheet
+    layer = gpd.layers.get(gs.SHEET_LAYER) or gpd.layers.new(gs.SHEET_LAYER, set_active=False)
+    frame = _frame(layer)
+    frame.clear()
+    vs = voxel_size_m(scene)
+    corners = [(0, 0), (s.size_x, 0), (s.size_x, s.size_y), (0, s.size_y), (0, 0)]
+    local = gs.voxels_to_local(corners, sheet_matrix(scene), gs.inverse(matrix_tuple(ob.matrix_world)),
+                               vs, (s.depth + 1) * vs)
+    st = frame.strokes.new()
+    st.points.add(len(local))
+    st.points.foreach_set("co", [c for p in local for c in p])
+    st.points.foreach_set("pressure", [1.0] * len(local))
+    st.line_width = 2
+    st.material_index = _slot_index(ob, _gp_material(SHEET_MATERIAL, (0.35, 0.35, 0.35, 1.0)))
+    layer.lock = True
+    layer.opacity = 0.6
+
+
+def create_drawing(context):
+    """The scene's Grease Pencil drawing, created or brought in line with the sheet."""
+    scene = context.scene
+    s = scene.pencilvox
+    ensure_default_palette(scene)
+    ob = find_drawing(scene)
+    vs = voxel_size_m(scene)
+    scale, pixel_factor = gs.drawing_scale(vs)
+    if ob is None:
+        gpd = bpy.data.grease_pencils.new(DRAWING_NAME)
+        ob = bpy.data.objects.new(DRAWING_NAME, gpd)
+        ob["pencilvox_drawing"] = True
+        scene.collection.objects.link(ob)
+    gpd = ob.data
+    gpd.stroke_thickness_space = 'WORLDSPACE'
+    gpd.pixel_factor = pixel_factor
+    # At the sheet's origin, a voxel above the paper: strokes show on top.
+    sm = sheet_matrix(scene)
+    top = gs.transform(sm, (0.0, 0.0, (s.sheet.depth + 1) * vs))
+    # (a mathutils Matrix: a nested tuple would be read column by column)
+    ob.matrix_world = Matrix(gs.matmul(gs.translation(*top), gs.scaling(scale)))
+    s.drawing = ob
+    _outline(gpd, scene, ob)
+    for tool in gs.TOOLS:
+        name = gs.LAYER_NAMES[tool]
+        layer = gpd.layers.get(name) or gpd.layers.new(name, set_active=False)
+        _frame(layer)
+        if tool in TOOL_MATERIALS:
+            _slot_index(ob, _gp_material(*TOOL_MATERIALS[tool]))
+    sync_palette_materials(scene)
+    select_active_pencil(scene)
+    ts = scene.tool_settings
+    ts.gpencil_stroke_placement_view3d = 'ORIGIN'
+    ts.gpencil_sculpt.lock_axis = 'AXIS_Z'      # draw on the sheet's plane (Top, X-Y)
+    return ob
+
+
+# -- reading strokes ---------------------------------------------------------
+
+def _layer_frame(layer):
+    if not layer.frames:
+        return None
+    return layer.active_frame or layer.frames[0]
+
+
+def stroke_counts(ob):
+    counts = {}
+    for tool in gs.TOOLS:
+        layer = ob.data.layers.get(gs.LAYER_NAMES[tool])
+        frame = _layer_frame(layer) if layer is not None else None
+        counts[tool] = len(frame.strokes) if frame is not None else 0
+    return counts
+
+
+def read_strokes(ob, palette):
+    """({tool: [StrokeIn]}, {pencil name: document pencil} of foreign materials)."""
+    gpd = ob.data
+    layers, foreign = {}, {}
+    for tool in gs.TOOLS:
+        out = layers[tool] = []
+        layer = gpd.layers.get(gs.LAYER_NAMES[tool])
+        frame = _layer_frame(layer) if layer is not None else None
+        if frame is None:
+            continue
+        m = matrix_tuple(ob.matrix_world @ layer.matrix_layer)
+        for st in frame.strokes:
+            n = len(st.points)
+            co = np.empty(3 * n, np.float32)
+            pr = np.empty(n, np.float32)
+            if n:
+                st.points.foreach_get("co", co)
+                st.points.foreach_get("pressure", pr)
+            pencil = None
+            if tool == "pencil":
+                mat = ob.material_slots[st.material_index].material \
+                    if st.material_index < len(ob.material_slots) else None
+                pencil, definition = pencil_of_material(mat, palette)
+                if definition is not None:
+                    foreign[pencil] = definition
+            out.append(gs.StrokeIn(tool, co.reshape(-1, 3).tolist(), pr.tolist(), st.line_width,
+                                   layer.line_change, gpd.pixel_factor, m, pencil))
+    return layers, foreign
+
+
+def update_order_log(ob):
+    counts = stroke_counts(ob)
+    log = ob.get(ORDER_KEY, "")
+    new = gs.sync_log(log, counts)
+    if new != log:
+        ob[ORDER_KEY] = new
+    return new, counts
+
+
+@persistent
+def on_depsgraph_update(scene, depsgraph=None):
+    """Keeps each drawing's order log: which layer got each new stroke."""
+    try:
+        for upd in (depsgraph.updates if depsgraph is not None else ()):
+            idb = upd.id
+            if isinstance(idb, bpy.types.GreasePencil) or (isinstance(idb, bpy.types.Object)
+                                                           and idb.type == 'GPENCIL'):
+                break
+        else:
+            return
+        for ob in scene.objects:
+            if is_drawing(ob):
+                update_order_log(ob.original if hasattr(ob, "original") else ob)
+    except ReferenceError:
+        pass
+
+
+def document_operations(scene):
+    """(operations, pencils of foreign materials, new ledger) of the scene's drawing:
+    the imported document's operations first, then the strokes in drawing order."""
+    s = scene.pencilvox
+    base = json.loads(s.bake.base_document)["operations"] if s.bake.base_document else []
+    ob = find_drawing(scene)
+    if ob is None:
+        return list(base), {}, {}
+    palette = {p.name for p in s.pencils}
+    layers, foreign = read_strokes(ob, palette)
+    log, _counts = update_order_log(ob)
+    ledger = json.loads(s.bake.ledger) if s.bake.ledger else {}
+    sheet = gs.Sheet(voxel_size_m(scene), gs.inverse(sheet_matrix(scene)))
+    ops, new_ledger, _sigs = gs.convert_drawing(layers, sheet, s.tools_dict(), log, ledger)
+    return list(base) + ops, foreign, new_ledger
+
+
+def build_document(scene):
+    """(document, new ledger) of the scene: paper, palette, operations.
+
+    An imported document's paper and pencils are kept verbatim while the
+    sidebar still says the same (they may hold fields the sidebar does not
+    show), so import then export gives the same document."""
+    s = scene.pencilvox
+    ops, foreign, ledger = document_operations(scene)
+    base = json.loads(s.bake.base_document) if s.bake.base_document else {}
+    base_pencils = base.get("pencils", {})
+    pencils = dict(foreign)
+    for name, definition in s.palette_dict().items():
+        if name in base_pencils and dd.pencil_equivalent(base_pencils[name], definition):
+            definition = base_pencils[name]
+        pencils[name] = definition
+    for name, definition in base_pencils.items():
+        pencils.setdefault(name, definition)
+    paper = dd.merge_paper(s.sheet.to_dict(), base.get("paper"))
+    doc = dd.build_document(paper, s.sheet.seed, pencils, ops)
+    return doc, ledger
+
+
+# -- imported documents: shown on a locked layer ---------------------------------
+
+def show_imported(context, doc):
+    """Draw the operations of ``doc`` on the drawing's locked "Imported" layer."""
+    scene = context.scene
+    ob = create_drawing(context)
+    gpd = ob.data
+    layer = gpd.layers.get(gs.IMPORTED_LAYER) or gpd.layers.new(gs.IMPORTED_LAYER, set_active=False)
+    frame = _frame(layer)
+    frame.clear()
+    vs = voxel_size_m(scene)
+    inv = gs.inverse(matrix_tuple(ob.matrix_world @ layer.matrix_layer))
+    px = gpd.pixel_factor * gs.xy_scale(matrix_tuple(ob.matrix_world)) / 1000.0
+    for op in doc.get("operations", []):
+        pts, prs, width = gs.operation_polyline(op)
+        if not pts:
+            continue
+        if op.get("tool") == "pencil":
+            name = op.get("pencil")
+            mat = bpy.data.materials.get(MATERIAL_PREFIX + name) if name else None
+            if mat is None:
+                col = (0.3, 0.3, 0.3, 1.0)
+                definition = doc.get("pencils", {}).get(name, {})
+                if "color" in definition:
+                    col = tuple(_srgb_to_linear(c) for c in dd.hex_srgb(definition["color"])) + (1.0,)
+                elif "pigment" in definition:
+                    col = tuple(_srgb_to_linear(c) for c in dd.pigment_display_srgb(definition["pigment"])) + (1.0,)
+                elif "k" in definition and "s" in definition:
+                    col = tuple(_srgb_to_linear(c) for c in dd.pigment_display_srgb(
+                        (definition["k"], definition["s"]))) + (1.0,)
+                mat = _gp_material(MATERIAL_PREFIX + name, col, name)
+        else:
+            mat = _gp_material(*TOOL_MATERIALS[op["tool"]]) if op.get("tool") in TOOL_MATERIALS else None
+        local = gs.voxels_to_local(pts, sheet_matrix(scene), inv, vs, (scene.pencilvox.sheet.depth + 1) * vs)
+        st = frame.strokes.new()
+        st.points.add(len(local))
+        st.points.foreach_set("co", [c for p in local for c in p])
+        st.points.foreach_set("pressure", [float(p) for p in prs])
+        st.line_width = max(1, int(round(width * vs / px))) if px > 0 else 1
+        if mat is not None:
+            st.material_index = _slot_index(ob, mat)
+    layer.lock = True
+    layer.opacity = 0.8
+    return ob

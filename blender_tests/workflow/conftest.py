@@ -1,0 +1,105 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Fixtures of the workflow tests (run through blender_tests/workflow/run.py)."""
+import glob
+import os
+import sys
+
+import bpy
+import pytest
+from mathutils import Matrix, Vector
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+ADDON_PARENT = os.path.join(REPO, "addon")
+if ADDON_PARENT not in sys.path:
+    sys.path.insert(0, ADDON_PARENT)
+
+
+def pytest_addoption(parser):
+    parser.addoption("--pencilvox-module-dir", default=None)
+    parser.addoption("--pencilvox-cli", default=None)
+
+
+@pytest.fixture(scope="session")
+def pv(request):
+    """The solver module from --pencilvox-module-dir (required: these tests bake)."""
+    d = request.config.getoption("--pencilvox-module-dir")
+    if not d or not glob.glob(os.path.join(d, "_pencilvox*.so")):
+        pytest.fail("--module-dir must hold the built _pencilvox*.so (got %r)" % (d,))
+    sys.path.insert(0, d)
+    import _pencilvox
+    assert os.path.dirname(_pencilvox.__file__) == os.path.abspath(d)
+    return _pencilvox
+
+
+@pytest.fixture(scope="session")
+def cli(request):
+    return request.config.getoption("--pencilvox-cli")
+
+
+@pytest.fixture(autouse=True)
+def fresh_blender():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    yield
+
+
+@pytest.fixture
+def addon(pv):
+    import pencilvox
+    from pencilvox.core import bake_job
+    assert pencilvox.__file__.startswith(ADDON_PARENT), pencilvox.__file__
+    pencilvox.register()
+    pencilvox.set_native(pv)
+    try:
+        yield pencilvox
+    finally:
+        pencilvox.set_native(None)
+        pencilvox.unregister()
+        bake_job.forget_canvas()
+
+
+@pytest.fixture
+def sheet(addon, tmp_path):
+    """A small sheet (96 x 64 x 5, 0.02 mm) with the drawing created and a
+    cache folder of its own (the add-on preference's fallback: a .blend path)."""
+    scene = bpy.context.scene
+    s = scene.pencilvox
+    s.sheet.preset = "small"
+    s.sheet.size_x, s.sheet.size_y, s.sheet.depth = 96, 64, 5
+    s.sheet.seed = 11
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "drawing.blend"))
+    assert bpy.ops.pencilvox.new_drawing() == {'FINISHED'}
+    return scene
+
+
+def add_stroke(scene, tool, points, pressures=None, line_width=6, material=None):
+    """A Grease Pencil stroke on the drawing's tool layer, at sheet voxel coordinates."""
+    from pencilvox import drawing
+    from pencilvox.core import gp_strokes as gs
+    ob = drawing.find_drawing(scene)
+    layer = ob.data.layers[gs.LAYER_NAMES[tool]]
+    frame = layer.active_frame or layer.frames[0]
+    st = frame.strokes.new()
+    st.points.add(len(points))
+    vs = scene.pencilvox.sheet.voxel_size_mm / 1000.0
+    sheet_m = Matrix(drawing.sheet_matrix(scene))
+    inv = (ob.matrix_world @ layer.matrix_layer).inverted()
+    for i, (x, y) in enumerate(points):
+        st.points[i].co = inv @ (sheet_m @ Vector((x * vs, y * vs, 7 * vs)))
+        st.points[i].pressure = 0.5 if pressures is None else pressures[i]
+    st.line_width = line_width
+    if material is not None:
+        st.material_index = [m for m in ob.data.materials].index(material)
+    elif tool == "pencil":
+        st.material_index = ob.active_material_index
+    ob.data.update_tag()
+    bpy.context.view_layer.update()
+    return st
+
+
+def red_material():
+    return bpy.data.materials["PV Red"]
+
+
+def blue_material():
+    return bpy.data.materials["PV Blue"]

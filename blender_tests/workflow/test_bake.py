@@ -1,0 +1,212 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Bakes through the operators (-b runs execute(): the same job, in this thread)."""
+import json
+import os
+import shutil
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import add_stroke, blue_material, red_material
+
+
+def _canvas(pv, scene):
+    """The scene's canvas: in memory after a bake, else canvas.vdb."""
+    from pencilvox import bake
+    from pencilvox.core import bake_job
+    path = os.path.join(bake.cache_dir(scene), "canvas.vdb")
+    return bake_job.cached_canvas(path) or pv.read_vdb(path)
+
+
+def _same(a, b):
+    assert a.size == b.size
+    for name in ("pigment", "pigment_k", "pigment_s"):
+        assert np.array_equal(getattr(a, name)(), getattr(b, name)()), name
+    assert np.array_equal(a.pulp, b.pulp) and np.array_equal(a.talc, b.talc)
+
+
+def _strokes(scene, n, y0, material, tool="pencil"):
+    for i in range(n):
+        y = y0 + 4 * i
+        add_stroke(scene, tool, [(6, y), (48, y + 2), (90, y + 1)], [0.9, 0.6, 0.3], line_width=6,
+                   material=material if tool == "pencil" else None)
+
+
+def test_first_bake_makes_two_volumes(sheet, pv):
+    s = sheet.pencilvox
+    _strokes(sheet, 3, 8, red_material())
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    assert "Baked all 3 strokes" in s.bake.status
+    paper, pig = s.paper_object, s.pigment_object
+    assert paper.type == 'VOLUME' and pig.type == 'VOLUME'
+    assert {"pulp", "talc"} <= {g.name for g in paper.data.grids}
+    assert {"pigment_k", "pigment_s"} <= {g.name for g in pig.data.grids}
+    assert "pulp" not in {g.name for g in pig.data.grids}
+    assert paper.data.filepath.startswith("//") and pig.data.filepath.endswith("pigment.vdb")
+    # beside the .blend
+    cache = bpy.path.abspath(s.bake.cache_dir)
+    assert os.path.dirname(os.path.dirname(os.path.normpath(cache))) == os.path.dirname(bpy.data.filepath)
+    # materials: paper only / pigment only
+    attrs = lambda ob: {n.attribute_name for n in ob.data.materials[0].node_tree.nodes
+                        if n.bl_idname == "ShaderNodeAttribute"}
+    assert attrs(paper) == {"pulp", "talc"} and attrs(pig) == {"pigment_k", "pigment_s"}
+    assert s.bake.baked_operations == 3
+    assert json.loads(s.bake.baked_document)["operations"] == \
+        json.loads(json.dumps(__import__("pencilvox").drawing.build_document(sheet)[0]))["operations"]
+
+
+def test_incremental_bake_equals_full_bake(sheet, pv):
+    from pencilvox import drawing
+    s = sheet.pencilvox
+    _strokes(sheet, 3, 8, red_material())
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    canvas_file = os.path.join(bpy.path.abspath(s.bake.cache_dir), "canvas.vdb")
+    paper_mtime = os.path.getmtime(canvas_file)
+    _strokes(sheet, 2, 30, blue_material())
+    add_stroke(sheet, "eraser", [(10, 10), (60, 12)], [0.8, 0.8], line_width=10)
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    assert "3 new strokes" in s.bake.status, s.bake.status
+    assert os.path.getmtime(canvas_file) == paper_mtime    # only pigment.vdb was rewritten
+    inc = _canvas(pv, sheet)
+    doc, _ = drawing.build_document(sheet)
+    assert len(doc["operations"]) == 6
+    full = pv.draw(json.dumps(doc))
+    _same(inc, full)
+    assert inc.total_pigment() > 0
+    # Saving the .blend writes canvas.vdb; it holds the same canvas.
+    bpy.ops.wm.save_mainfile()
+    _same(pv.read_vdb(canvas_file), full)
+    # Nothing new: nothing to do.
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    assert s.bake.status.startswith("Up to date")
+
+
+def test_changed_paper_bakes_everything_again(sheet, pv):
+    s = sheet.pencilvox
+    _strokes(sheet, 2, 8, red_material())
+    bpy.ops.pencilvox.bake()
+    s.sheet.seed = 99
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    assert "all 2 strokes" in s.bake.status and "seed" in s.bake.status
+
+
+def test_water_strokes(sheet, pv):
+    """Water goes into the document; the solver applies it once the water tool
+    has landed, until then the bake is refused with a report naming the tool."""
+    from pencilvox import drawing
+    _strokes(sheet, 2, 8, red_material())
+    add_stroke(sheet, "water", [(6, 10), (90, 12)], [0.7, 0.7], line_width=20)
+    doc, _ = drawing.build_document(sheet)
+    assert doc["operations"][-1]["tool"] == "water"
+    try:
+        pv.validate_document(json.dumps(doc))
+        water = True
+    except ValueError as exc:
+        assert "water" in str(exc)
+        water = False
+    if water:
+        assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+        _same(_canvas(pv, sheet), pv.draw(json.dumps(doc)))
+    else:
+        with pytest.raises(RuntimeError, match="water"):
+            bpy.ops.pencilvox.bake()
+        assert sheet.pencilvox.paper_object is None     # nothing half-made
+
+
+def test_cancel_keeps_previous_result(sheet, pv):
+    """The job the modal operator runs, cancelled from another thread."""
+    import time
+    from pencilvox import bake
+    s = sheet.pencilvox
+    _strokes(sheet, 2, 8, red_material())
+    bpy.ops.pencilvox.bake()
+    before = pv.read_vdb(os.path.join(bake.cache_dir(sheet), "canvas.vdb"))   # a copy: the job
+    _strokes(sheet, 12, 20, blue_material())                                  # works in place
+    job, ledger = bake.prepare(bpy.context)
+    job.plan.document["operations"] = job.plan.document["operations"] * 300
+    job.plan.new_operations = len(job.plan.document["operations"])
+    job.start()
+    while job.progress.fraction <= 0.0 and job.is_alive():
+        time.sleep(0.002)
+    job.cancel()
+    assert job.wait(60) and job.cancelled
+    level, msg = bake.finish(bpy.context, job, ledger)
+    assert level == 'WARNING' and "previous result is kept" in msg
+    _same(_canvas(pv, sheet), before)
+    assert s.bake.baked_operations == 2
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}       # and the next bake goes on from there
+    assert "12 new strokes" in s.bake.status
+
+
+def test_errors_are_reports_and_blender_goes_on(sheet, pv):
+    s = sheet.pencilvox
+    s.sheet.size_x = 32768
+    s.sheet.size_y = 32768
+    s.sheet.depth = 255
+    with pytest.raises(RuntimeError, match="needs"):
+        bpy.ops.pencilvox.bake()
+    assert "needs" in s.bake.status and not s.bake.is_baking
+    s.sheet.size_x = s.sheet.size_y = 64
+    s.sheet.depth = 5
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+
+
+def test_reopen_restores_and_rebuilds(sheet, pv, tmp_path):
+    from pencilvox import bake
+    s = sheet.pencilvox
+    _strokes(sheet, 3, 8, red_material())
+    add_stroke(sheet, "eraser", [(10, 10), (60, 12)], [0.8, 0.8], line_width=10)
+    bpy.ops.pencilvox.bake()
+    original = _canvas(pv, sheet)
+    bpy.ops.wm.save_mainfile()
+    blend = bpy.data.filepath
+    # Reopen with the cache beside the .blend: the volumes load it.
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.wm.open_mainfile(filepath=blend)
+    s = bpy.context.scene.pencilvox
+    assert not bake.canvas_missing(bpy.context.scene)
+    assert s.pigment_object.data.grids.load() and s.paper_object.data.grids.load()
+    assert os.path.isfile(bpy.path.abspath(s.pigment_object.data.filepath))
+    # The cache gone: Rebuild makes the same voxels from the saved document.
+    cache = bpy.path.abspath(s.bake.cache_dir)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    shutil.rmtree(cache)
+    bpy.ops.wm.open_mainfile(filepath=blend)
+    scene = bpy.context.scene
+    s = scene.pencilvox
+    assert bake.canvas_missing(scene) and "missing" in s.bake.status
+    assert bpy.ops.pencilvox.restore_canvas() == {'FINISHED'}
+    assert not bake.canvas_missing(scene)
+    _same(_canvas(pv, scene), original)
+    assert s.pigment_object.data.grids.is_loaded
+    # and baking goes on incrementally from the rebuilt canvas
+    _strokes(scene, 1, 40, blue_material())
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'} and "1 new stroke" in s.bake.status
+
+
+def test_preview_image(sheet, pv):
+    from pencilvox import bake
+    with pytest.raises(RuntimeError, match="Bake first"):
+        bpy.ops.pencilvox.preview()
+    _strokes(sheet, 4, 8, red_material())
+    bpy.ops.pencilvox.bake()
+    assert bpy.ops.pencilvox.preview() == {'FINISHED'}
+    img = bpy.data.images[bake.PREVIEW_IMAGE]
+    assert tuple(img.size) == (96, 64)
+    px = np.empty(96 * 64 * 4, np.float32)
+    img.pixels.foreach_get(px)
+    px = px.reshape(64, 96, 4)
+    # Blender row r is sheet row y = r; strokes at y 8..24 are red, y 40..60 bare.
+    drawn, bare = px[10:22, 20:80, :3], px[44:60, 20:80, :3]
+    assert drawn[..., 1].mean() < bare[..., 1].mean() - 0.05
+    assert drawn[..., 0].mean() > drawn[..., 1].mean()
+
+
+def test_render_sets_up_the_scan(sheet, pv):
+    _strokes(sheet, 1, 8, red_material())
+    bpy.ops.pencilvox.bake()
+    assert bpy.ops.pencilvox.render() == {'FINISHED'}
+    scene = bpy.context.scene
+    assert scene.camera is not None and scene.camera.data.type == 'ORTHO'
+    assert scene.render.engine == 'CYCLES'

@@ -1,0 +1,113 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Grease Pencil strokes to document operations, read from real GP data."""
+import bpy
+import pytest
+from mathutils import Matrix
+
+from conftest import add_stroke, blue_material, red_material
+
+
+def _ops(scene):
+    from pencilvox import drawing
+    doc, _ = drawing.build_document(scene)
+    return doc
+
+
+def test_drawing_layout(sheet):
+    from pencilvox import drawing
+    ob = drawing.find_drawing(sheet)
+    assert [l.info for l in ob.data.layers] == ["Sheet", "Pencil", "Water", "Eraser"]
+    assert ob.data.layers["Sheet"].lock
+    vs = 2e-5
+    # line width 1 draws one voxel wide: pixel_factor / 1000 * object scale = voxel size
+    assert ob.data.pixel_factor / 1000.0 * ob.matrix_world.to_scale()[0] == pytest.approx(vs, rel=1e-5)
+    assert ob.matrix_world.translation.z == pytest.approx(6 * vs)   # a voxel above the 5 paper layers
+    assert sheet.tool_settings.gpencil_sculpt.lock_axis == 'AXIS_Z'
+
+
+def test_pressure_width_pencil_coordinates(sheet):
+    add_stroke(sheet, "pencil", [(10.0, 12.0), (40.5, 20.25), (80.0, 50.0)], [0.25, 0.5, 1.0],
+               line_width=7, material=blue_material())
+    doc = _ops(sheet)
+    (op,) = doc["operations"]
+    assert op["tool"] == "pencil" and op["pencil"] == "Blue"
+    assert op["width"] == pytest.approx(7.0, abs=1e-3)
+    assert [p[:2] for p in op["points"]] == [[10.0, 12.0], [40.5, 20.25], [80.0, 50.0]]
+    assert [p[2] for p in op["points"]] == [0.25, 0.5, 1.0]
+    assert list(doc["pencils"]) == ["Blue"]
+    assert doc["pencils"]["Blue"]["color"] == "#274699"
+
+
+def test_layer_thickness_change_adds_to_width(sheet):
+    from pencilvox import drawing
+    drawing.find_drawing(sheet).data.layers["Pencil"].line_change = 3
+    add_stroke(sheet, "pencil", [(5, 5), (30, 5)], line_width=5, material=red_material())
+    assert _ops(sheet)["operations"][0]["width"] == pytest.approx(8.0, abs=1e-3)
+
+
+def test_moved_sheet_and_drawing(sheet):
+    """Both objects moved: points are projected into the sheet's own frame."""
+    from pencilvox import drawing
+    from pencilvox.core import gp_strokes as gs
+    paper = bpy.data.objects.new("fake paper", None)
+    sheet.collection.objects.link(paper)
+    paper.matrix_world = Matrix.Translation((0.01, 0.02, 0.0)) @ Matrix.Rotation(0.5, 4, 'Z')
+    sheet.pencilvox.paper_object = paper
+    ob = drawing.find_drawing(sheet)
+    ob.location.z += 0.003          # further above the sheet: no effect
+    bpy.context.view_layer.update()
+    add_stroke(sheet, "pencil", [(20, 30), (70, 35)], [0.6, 0.7], material=red_material())
+    op = _ops(sheet)["operations"][0]
+    assert [p[:2] for p in op["points"]] == [[20.0, 30.0], [70.0, 35.0]]
+    assert op["width"] == pytest.approx(6.0, abs=1e-3)
+    assert gs.LAYER_NAMES["pencil"] == "Pencil"
+
+
+def test_water_and_eraser_layers(sheet):
+    s = sheet.pencilvox
+    s.water_tool.water = 0.9
+    s.water_tool.kernel_length = 40
+    s.eraser_tool.softness = 0.8
+    add_stroke(sheet, "water", [(10, 10), (50, 10)], [0.4, 0.8], line_width=20)
+    add_stroke(sheet, "eraser", [(20, 20), (30, 25)], [0.5, 0.7], line_width=12)
+    ops = _ops(sheet)["operations"]
+    w, e = ops
+    assert w == {"tool": "water", "width": 20.0, "thickness": 4.0, "water": 0.9, "pressure": 0.5,
+                 "speed": 0.5, "kernel_length": 40.0, "points": [[10.0, 10.0, 0.4], [50.0, 10.0, 0.8]]}
+    assert e["tool"] == "eraser" and e["axes"] == [6.0, 3.6] and e["softness"] == 0.8
+    assert e["pressure"] == pytest.approx(0.6) and e["points"] == [[20.0, 20.0], [30.0, 25.0]]
+
+
+def test_drawing_order_across_layers(sheet):
+    """The order log, kept by the depsgraph handler while drawing, interleaves the layers."""
+    add_stroke(sheet, "eraser", [(20, 20), (30, 25)])
+    add_stroke(sheet, "pencil", [(5, 5), (30, 5)], material=red_material())
+    add_stroke(sheet, "water", [(5, 5), (30, 5)])
+    add_stroke(sheet, "pencil", [(5, 9), (30, 9)], material=blue_material())
+    ops = _ops(sheet)["operations"]
+    assert [o["tool"] for o in ops] == ["eraser", "pencil", "water", "pencil"]
+    assert [o.get("pencil") for o in ops] == [None, "Red", None, "Blue"]
+
+
+def test_foreign_material_becomes_a_pencil(sheet):
+    from pencilvox import drawing
+    mat = bpy.data.materials.new("Moss")
+    bpy.data.materials.create_gpencil_data(mat)
+    mat.grease_pencil.color = (0.2, 0.5, 0.1, 1.0)     # linear
+    ob = drawing.find_drawing(sheet)
+    ob.data.materials.append(mat)
+    add_stroke(sheet, "pencil", [(5, 5), (30, 5)], material=mat)
+    doc = _ops(sheet)
+    assert doc["operations"][0]["pencil"] == "Moss"
+    assert doc["pencils"]["Moss"]["color"] == "#7cbc59"
+
+
+def test_old_strokes_keep_the_settings_they_were_baked_with(sheet, pv):
+    s = sheet.pencilvox
+    s.eraser_tool.softness = 0.2
+    add_stroke(sheet, "eraser", [(20, 20), (30, 25)])
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    s.eraser_tool.softness = 0.9
+    add_stroke(sheet, "eraser", [(40, 20), (50, 25)])
+    ops = _ops(sheet)["operations"]
+    assert [o["softness"] for o in ops] == [0.2, 0.9]
