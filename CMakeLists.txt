@@ -53,6 +53,20 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
               --python ${PROJECT_SOURCE_DIR}/blender_tests/run.py --
               --cli $<TARGET_FILE:pencilvox> --module-dir $<TARGET_FILE_DIR:_pencilvox>)
     set_tests_properties(blender_tests PROPERTIES TIMEOUT 1800)
+    # The add-on in Blender's real UI (sidebar tab, mouse stroke, modal bake,
+    # Esc cancel, preview, screenshots in blender_ui/): needs an X server, so
+    # it runs under xvfb-run, and is skipped (code 77) only when that is missing.
+    find_program(PENCILVOX_XVFB_RUN xvfb-run)
+    if(PENCILVOX_XVFB_RUN)
+      add_test(NAME blender_ui
+        COMMAND ${PENCILVOX_XVFB_RUN} -a -s "-screen 0 1600x900x24"
+                ${PENCILVOX_BLENDER} --factory-startup -noaudio --enable-event-simulate
+                --python ${PROJECT_SOURCE_DIR}/blender_tests/ui/ui_test.py --
+                --module-dir $<TARGET_FILE_DIR:_pencilvox> --out ${PROJECT_BINARY_DIR}/blender_ui)
+    else()
+      add_test(NAME blender_ui COMMAND sh -c "echo 'xvfb-run is missing (apt-get install xvfb xauth): blender_ui skipped'; exit 77")
+    endif()
+    set_tests_properties(blender_ui PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
   else()
     message(WARNING "blender not found: blender_tests are not registered (run scripts/setup-debian.sh)")
   endif()

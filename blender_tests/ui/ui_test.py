@@ -1,0 +1,313 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The add-on in Blender's real UI (under xvfb-run), as an artist uses it:
+
+    xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup -noaudio \\
+        --enable-event-simulate --python blender_tests/ui/ui_test.py -- \\
+        --module-dir DIR --out DIR
+
+Timers drive the steps (they fire only with a UI): open the sidebar's
+Pencilvox tab (Ctrl+Wheel over the sidebar, as a user would), create the
+drawing, draw a stroke with the mouse, bake through the modal operator
+(progress in the status bar), start a long bake and cancel it with Esc
+(the previous result stays), show the preview, and save screenshots of the
+window.  Exits 0 when every check passed, 1 otherwise (results.json in
+--out says which).
+"""
+import argparse
+import json
+import os
+import sys
+import time
+import traceback
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+
+argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+ap = argparse.ArgumentParser()
+ap.add_argument("--module-dir", required=True)
+ap.add_argument("--out", required=True)
+ap.add_argument("--timeout", type=float, default=600.0)
+ARGS = ap.parse_args(argv)
+os.makedirs(ARGS.out, exist_ok=True)
+
+sys.path.insert(0, os.path.join(REPO, "addon"))
+sys.path.insert(0, os.path.abspath(ARGS.module_dir))
+import _pencilvox  # noqa: E402
+import pencilvox  # noqa: E402
+
+RESULTS = {"checks": [], "screenshots": []}
+T0 = time.monotonic()
+
+
+def log(*a):
+    print("ui_test %6.1fs:" % (time.monotonic() - T0), *a, flush=True)
+
+
+def check(name, ok, detail=""):
+    RESULTS["checks"].append({"name": name, "ok": bool(ok), "detail": str(detail)})
+    log("%s %s %s" % ("PASS" if ok else "FAIL", name, detail))
+    return ok
+
+
+def finish(code=None):
+    failed = [c for c in RESULTS["checks"] if not c["ok"]]
+    if code is None:
+        code = 1 if failed or not RESULTS["checks"] else 0
+    RESULTS["exit_code"] = code
+    with open(os.path.join(ARGS.out, "results.json"), "w") as f:
+        json.dump(RESULTS, f, indent=1)
+    log("done: %d checks, %d failed, exit %d" % (len(RESULTS["checks"]), len(failed), code))
+    sys.stdout.flush()
+    os._exit(code)
+
+
+def window():
+    return bpy.context.window_manager.windows[0]
+
+
+def view3d():
+    for area in window().screen.areas:
+        if area.type == 'VIEW_3D':
+            return area
+    raise RuntimeError("no 3D view")
+
+
+def region(area, kind):
+    return next(r for r in area.regions if r.type == kind)
+
+
+def override():
+    area = view3d()
+    return bpy.context.temp_override(window=window(), area=area, region=region(area, 'WINDOW'))
+
+
+def screenshot(name):
+    path = os.path.join(ARGS.out, name)
+    with bpy.context.temp_override(window=window()):
+        bpy.ops.screen.screenshot(filepath=path, check_existing=False)
+    RESULTS["screenshots"].append(path)
+    log("screenshot", path)
+    return path
+
+
+def simulate(kind, value='NOTHING', x=0, y=0, **mods):
+    return window().event_simulate(type=kind, value=value, x=int(x), y=int(y), **mods)
+
+
+def redraw():
+    for area in window().screen.areas:
+        area.tag_redraw()
+
+
+def steps():
+    from pencilvox import bake, ui
+    from pencilvox.core import bake_job
+
+    scene = bpy.context.scene
+    s = scene.pencilvox
+    win = window()
+    # Two big areas are enough: drop the timeline at the bottom of Layout.
+    # Close the splash screen, as a user would (Esc over it).
+    w, h = win.width, win.height
+    simulate('MOUSEMOVE', x=w // 2, y=h // 2)
+    simulate('ESC', 'PRESS', w // 2, h // 2)
+    simulate('ESC', 'RELEASE', w // 2, h // 2)
+    yield 0.5
+    area = view3d()
+    area.spaces.active.show_region_ui = True
+    yield 0.5
+
+    # -- 1. open the Pencilvox tab: Ctrl+Wheel over the sidebar's tab strip
+    # (its right edge; over a field it would change the value) cycles the tabs.
+    sidebar = region(area, 'UI')
+    ui_scale = bpy.context.preferences.system.ui_scale
+    mx = sidebar.x + sidebar.width - int(9 * ui_scale)
+    my = sidebar.y + sidebar.height - int(100 * ui_scale)
+    simulate('MOUSEMOVE', x=mx, y=my)
+    opened = False
+    for _ in range(8):
+        before = ui.DRAWN["main"]
+        redraw()
+        yield 0.4
+        if ui.DRAWN["main"] > before:
+            opened = True
+            break
+        simulate('WHEELDOWNMOUSE', 'PRESS', mx, my, ctrl=True)
+        yield 0.3
+    if not check("sidebar shows the Pencilvox tab", opened, "panel drawn %d times" % ui.DRAWN["main"]):
+        screenshot("ui_no_tab.png")
+        return
+
+    # -- 2. paper and drawing
+    s.sheet.preset = "small"
+    s.sheet.size_x, s.sheet.size_y, s.sheet.depth = 256, 192, 6
+    s.sheet.seed = 5
+    cube = bpy.data.objects.get("Cube")     # the artist clears the startup cube
+    if cube is not None:
+        bpy.data.objects.remove(cube)
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(ARGS.out, "ui_drawing.blend"))
+    with override():
+        r = bpy.ops.pencilvox.new_drawing('INVOKE_DEFAULT')
+    check("Draw on the Sheet", r == {'FINISHED'} and bpy.context.mode == 'PAINT_GPENCIL',
+          "%s, mode %s" % (r, bpy.context.mode))
+    yield 0.5
+    from pencilvox import drawing
+    ob = drawing.find_drawing(scene)
+    brush = scene.tool_settings.gpencil_paint.brush
+    if brush is not None:
+        brush.size = 8
+    # Draw a stroke with the mouse in the 3D view.
+    area = view3d()
+    win_region = region(area, 'WINDOW')
+    layer = ob.data.layers["Pencil"]
+    n_before = len(layer.active_frame.strokes) if layer.active_frame else 0
+    cx, cy = win_region.x + win_region.width * 0.3, win_region.y + win_region.height * 0.5
+    simulate('MOUSEMOVE', x=cx, y=cy)
+    yield 0.1
+    simulate('LEFTMOUSE', 'PRESS', cx, cy)
+    for i in range(1, 25):
+        simulate('MOUSEMOVE', x=cx + i * win_region.width * 0.015, y=cy + 30 * (i % 5) / 5)
+        yield 0.02
+    simulate('LEFTMOUSE', 'RELEASE', cx + 24 * win_region.width * 0.015, cy)
+    yield 0.5
+    n_after = len(layer.active_frame.strokes) if layer.active_frame else 0
+    mouse_stroke = n_after > n_before
+    check("a stroke drawn with the mouse lands on the Pencil layer", mouse_stroke,
+          "%d -> %d strokes" % (n_before, n_after))
+    # A few more strokes from the palette's second pencil, as a script would add them.
+    from mathutils import Matrix, Vector
+    vs = s.sheet.voxel_size_mm / 1000.0
+    inv = (ob.matrix_world @ layer.matrix_layer).inverted()
+    sheet_m = Matrix(drawing.sheet_matrix(scene))
+
+    def add(y, n=1, pencil="Blue"):
+        mat = bpy.data.materials["PV " + pencil]
+        idx = [m for m in ob.data.materials].index(mat)
+        frame = layer.active_frame
+        for j in range(n):
+            st = frame.strokes.new()
+            st.points.add(3)
+            yy = y + (j % 40) * 4
+            for k, x in enumerate((20, 128, 236)):
+                st.points[k].co = inv @ (sheet_m @ Vector((x * vs, (yy + k) * vs, 0.0)))
+                st.points[k].pressure = 0.9 - 0.2 * k
+            st.line_width = 8
+            st.material_index = idx
+        ob.data.update_tag()
+
+    add(60, 6)
+    yield 0.3
+
+    # -- 3. bake through the modal operator
+    with override():
+        r = bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
+    check("bake starts modal", r == {'RUNNING_MODAL'}, r)
+    t = time.monotonic()
+    while s.bake.is_baking and time.monotonic() - t < 300:
+        yield 0.2
+    check("bake finished", not s.bake.is_baking and s.bake.status.startswith("Baked"), s.bake.status)
+    paper, pig = s.paper_object, s.pigment_object
+    check("paper and pigment volumes loaded",
+          paper is not None and pig is not None and paper.data.grids.is_loaded
+          and "pigment_k" in [g.name for g in pig.data.grids], (paper, pig))
+    canvas_path = os.path.join(bake.cache_dir(scene), bake_job.CANVAS_FILE)
+    check("canvas cache beside the .blend",
+          os.path.isfile(canvas_path) and canvas_path.startswith(os.path.abspath(ARGS.out)), canvas_path)
+    baked_ops = s.bake.baked_operations
+    check("all strokes baked", baked_ops == n_after + 6 and baked_ops >= 6, baked_ops)
+    redraw()
+    yield 1.0
+    screenshot("ui_panel_after_bake.png")
+
+    pig_path = os.path.join(bake.cache_dir(scene), bake_job.PIGMENT_FILE)
+
+    # -- 4. a long bake: the artist adds 4000 strokes (hidden in the viewport,
+    # which software GL would draw slowly), bakes, watches the progress, and
+    # presses Esc: the previous result stays.
+    mtime = os.path.getmtime(canvas_path)
+    pig_mtime = os.path.getmtime(pig_path)
+    baked_before = s.bake.baked_operations
+    doc_before = s.bake.baked_document
+    ob.hide_viewport = True
+    add(10, 4000, pencil="Red")
+    yield 0.3
+    with override():
+        r = bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
+    check("long bake starts modal", r == {'RUNNING_MODAL'}, r)
+    t = time.monotonic()
+    while s.bake.is_baking and s.bake.progress <= 0.0 and time.monotonic() - t < 120:
+        yield 0.05
+    redraw()
+    yield 0.2
+    check("progress shows while baking", s.bake.is_baking and s.bake.progress > 0.0
+          and "Esc" in s.bake.status and "stroke" in s.bake.status,
+          "%.1f %% %s" % (s.bake.progress, s.bake.status))
+    screenshot("ui_panel_baking.png")
+    mx, my = win_region.x + win_region.width // 2, win_region.y + win_region.height // 2
+    simulate('MOUSEMOVE', x=mx, y=my)
+    simulate('ESC', 'PRESS', mx, my)
+    simulate('ESC', 'RELEASE', mx, my)
+    t = time.monotonic()
+    while s.bake.is_baking and time.monotonic() - t < 180:
+        yield 0.1
+    check("Esc cancels the bake", not s.bake.is_baking and "cancelled" in s.bake.status, s.bake.status)
+    check("the previous result is kept", os.path.getmtime(canvas_path) == mtime
+          and os.path.getmtime(pig_path) == pig_mtime and s.bake.baked_operations == baked_before
+          and s.bake.baked_document == doc_before and pig.data.grids.is_loaded,
+          "baked %d" % s.bake.baked_operations)
+    check("Blender keeps running", bpy.context.window_manager.windows[0] is not None)
+    # The artist undoes the 4000 strokes: the drawing is the baked one again.
+    frame = layer.active_frame
+    while len(frame.strokes) > n_after + 6:
+        frame.strokes.remove(frame.strokes[-1])
+    ob.data.update_tag()
+    ob.hide_viewport = False
+    yield 0.3
+    with override():
+        bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
+    yield 0.3
+    check("then the canvas is up to date", s.bake.status.startswith("Up to date"), s.bake.status)
+
+    # -- 5. preview in an Image Editor
+    with override():
+        r = bpy.ops.pencilvox.preview()
+    img = bpy.data.images.get(bake.PREVIEW_IMAGE)
+    editors = [a for a in window().screen.areas if a.type == 'IMAGE_EDITOR']
+    check("preview shown in an Image Editor", r == {'FINISHED'} and img is not None and editors
+          and editors[0].spaces.active.image == img, r)
+    if editors:
+        ed = editors[0]
+        with bpy.context.temp_override(window=window(), area=ed, region=region(ed, 'WINDOW')):
+            bpy.ops.image.view_all(fit_view=True)
+    redraw()
+    yield 1.0
+    screenshot("ui_preview.png")
+
+
+def main():
+    pencilvox.register()
+    pencilvox.set_native(_pencilvox)
+    gen = steps()
+
+    def tick():
+        if time.monotonic() - T0 > ARGS.timeout:
+            check("finished in time", False, "%.0f s" % ARGS.timeout)
+            finish()
+        try:
+            delay = next(gen)
+        except StopIteration:
+            finish()
+            return None
+        except Exception:
+            check("no exception", False, traceback.format_exc())
+            finish()
+            return None
+        return delay
+
+    bpy.app.timers.register(tick, first_interval=2.0)
+
+
+main()
