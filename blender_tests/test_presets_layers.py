@@ -86,10 +86,10 @@ def test_layers_split_paper_and_pigment(standin):
         if name == "Paper":
             assert state["Pencilvox Paper"] == (False, False) and state["Pencilvox Pigment"][0]
         if name == "Pigment":
-            assert state["Pencilvox Pigment"] == (False, False) and state["Pencilvox Paper"][1]
+            assert state["Pencilvox Pigment"] == (False, False) and state["Pencilvox Paper"][0]
         if name == "Scene":
             assert state["Pencilvox Scene"] == (False, False)
-            assert state["Pencilvox Paper"][1] and state["Pencilvox Pigment"][1]
+            assert state["Pencilvox Paper"][0] and state["Pencilvox Pigment"][0]
     assert bpy.data.objects[scene_setup.DESK_NAME].users_collection[0].name == "Pencilvox Scene"
 
 

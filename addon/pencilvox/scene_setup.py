@@ -5,8 +5,8 @@
 small 3D scene: perspective camera in front of the sheet 40 degrees above
 the desk (core/framing.desk_camera), sun at 40 degrees, a room-grey world.
 ``setup_layers`` splits a scene into compositing layers: view layers
-"Paper" (the sheet's paper alone), "Pigment" (the pigment, the paper held
-out) and "Scene" (everything else, the sheet held out), film transparent,
+"Paper" (the sheet's paper alone), "Pigment" (the pigment alone) and
+"Scene" (everything else, without the sheet), film transparent,
 volume passes on, for a multilayer EXR.
 
 Both use the scan camera: orthographic, top-down, centred on the sheet at
@@ -241,9 +241,9 @@ def setup_layers(scene, canvas_ob, passes=True):
     The canvas object keeps the paper (its material slot is set per object to
     a paper-only material); a second object on the same Volume datablock (the
     grids are loaded once) gets a pigment-only material.  View layers:
-    "Paper": the paper alone; "Pigment": the pigment, the paper a holdout
-    (alpha 0 where paper hides it, so pigment over paper composites);
-    "Scene": every other object, the sheet a holdout.  Film transparent;
+    "Paper": the paper alone; "Pigment": the pigment alone (its alpha is its
+    coverage, so pigment over paper composites); "Scene": every other
+    object, without the sheet.  Film transparent;
     each layer with the volume direct / indirect passes.  Returns
     {layer name: view layer}.
     """
@@ -291,10 +291,12 @@ def setup_layers(scene, canvas_ob, passes=True):
     layers = {LAYER_SCENE: first}
     for name in (LAYER_PAPER, LAYER_PIGMENT):
         layers[name] = scene.view_layers.get(name) or scene.view_layers.new(name)
+    # Each layer renders its own collection alone (collection holdouts do not
+    # cut volumes in Cycles 3.4: a held-out paper still renders white).
     rules = {  # collection -> (excluded, holdout) per layer
-        LAYER_SCENE: {c_paper: (False, True), c_pigment: (False, True), c_scene: (False, False)},
+        LAYER_SCENE: {c_paper: (True, False), c_pigment: (True, False), c_scene: (False, False)},
         LAYER_PAPER: {c_paper: (False, False), c_pigment: (True, False), c_scene: (True, False)},
-        LAYER_PIGMENT: {c_paper: (False, True), c_pigment: (False, False), c_scene: (True, False)},
+        LAYER_PIGMENT: {c_paper: (True, False), c_pigment: (False, False), c_scene: (True, False)},
     }
     for name, vl in layers.items():
         for coll, (exclude, holdout) in rules[name].items():
