@@ -202,7 +202,7 @@ def prepare(context, document=None):
     cache = cache_dir(scene, context)
     plan = dd.plan_bake(bake_job.baked_document(pv, cache), document)
     max_gib = float(prefs.max_memory_gib) if prefs is not None else 16.0
-    return bake_job.BakeJob(pv, plan, cache, max_gib), ledger
+    return bake_job.BakeJob(pv, plan, cache, max_gib, preview_paper=scene.pencilvox.paper), ledger
 
 
 def finish(context, job, ledger):
@@ -231,6 +231,8 @@ def finish(context, job, ledger):
     if ledger is not None:
         s.bake.ledger = json.dumps(ledger, separators=(",", ":"))
     s.bake.baked_operations = job.plan.total_operations
+    if job.preview is not None:
+        update_sheet(context, set_preview_image(job.preview))
     how = "all %d strokes" % job.plan.total_operations if job.plan.kind == "full" \
         else "%d new stroke%s" % (job.plan.new_operations, "" if job.plan.new_operations == 1 else "s")
     s.bake.status = "Baked %s in %.1f s (%s)" % (how, job.seconds, job.plan.reason)
@@ -407,7 +409,11 @@ def preview_image(context):
         if not os.path.isfile(canvas_path):
             raise BakeError("Nothing baked yet: press Bake first")
         d = pv.read_vdb(canvas_path)
-    rgb = pv.preview(d, paper=scene.pencilvox.paper)
+    return set_preview_image(pv.preview(d, paper=scene.pencilvox.paper))
+
+
+def set_preview_image(rgb):
+    """The float image "Pencilvox Preview" from a preview array (row 0 = far edge)."""
     h, w, _ = rgb.shape
     import numpy as np
     rgba = np.ones((h, w, 4), np.float32)
@@ -421,6 +427,57 @@ def preview_image(context):
     img.pixels.foreach_set(rgba.ravel())
     img.update()
     return img
+
+
+SHEET_OBJECT = "Pencilvox Sheet"
+
+
+def update_sheet(context, img):
+    """A plane on the sheet textured with the preview: what the bake made, in
+    the 3D view (Solid, Texture color) right under the strokes.  Hidden from
+    renders: Cycles renders the volumes."""
+    scene = context.scene
+    s = scene.pencilvox
+    info = volumes.canvas_info_of(s.paper_object) if s.paper_object is not None else None
+    if info is None:
+        return None
+    w, h, vs = info.size_x * info.voxel_size_m, info.size_y * info.voxel_size_m, info.voxel_size_m
+    ob = bpy.data.objects.get(SHEET_OBJECT)
+    if ob is None or ob.type != 'MESH':
+        me = bpy.data.meshes.new(SHEET_OBJECT)
+        ob = bpy.data.objects.new(SHEET_OBJECT, me)
+        ob["pencilvox_sheet"] = True
+        ob.hide_render = True
+        ob.hide_select = True
+    if ob.name not in scene.collection.objects:
+        scene.collection.objects.link(ob)
+    me = ob.data
+    z = (info.paper_depth or 0) * vs
+    verts = [(0, 0, z), (w, 0, z), (w, h, z), (0, h, z)]
+    if len(me.vertices) != 4 or tuple(me.vertices[2].co) != tuple(verts[2]):
+        me.clear_geometry()
+        me.from_pydata(verts, [], [(0, 1, 2, 3)])
+        uv = me.uv_layers.new(name="UVMap")
+        for loop, co in zip(uv.data, ((0, 0), (1, 0), (1, 1), (0, 1))):
+            loop.uv = co
+        me.update()
+    mat = bpy.data.materials.get(SHEET_OBJECT)
+    if mat is None:
+        mat = bpy.data.materials.new(SHEET_OBJECT)
+        mat.use_nodes = True
+        nodes = mat.node_tree.nodes
+        tex = nodes.new("ShaderNodeTexImage")
+        tex.name = "pv_preview"
+        tex.interpolation = 'Closest'
+        bsdf = nodes.get("Principled BSDF")
+        if bsdf is not None:
+            mat.node_tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
+        nodes.active = tex
+    mat.node_tree.nodes["pv_preview"].image = img
+    if not me.materials:
+        me.materials.append(mat)
+    ob.matrix_world = s.paper_object.matrix_world
+    return ob
 
 
 def show_in_image_editor(context, img):

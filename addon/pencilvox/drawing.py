@@ -173,7 +173,7 @@ def _outline(gpd, scene, ob):
     st.points.add(len(local))
     st.points.foreach_set("co", [c for p in local for c in p])
     st.points.foreach_set("pressure", [1.0] * len(local))
-    st.line_width = 2
+    st.line_width = 1
     st.material_index = _slot_index(ob, _gp_material(SHEET_MATERIAL, (0.35, 0.35, 0.35, 1.0)))
     layer.lock = True
     layer.opacity = 0.6
@@ -204,7 +204,10 @@ def create_drawing(context):
     _outline(gpd, scene, ob)
     for tool in gs.TOOLS:
         name = gs.LAYER_NAMES[tool]
+        new = gpd.layers.get(name) is None
         layer = gpd.layers.get(name) or gpd.layers.new(name, set_active=False)
+        if new:
+            layer.opacity = 0.5      # the baked sheet shows through the strokes
         _frame(layer)
         if tool in TOOL_MATERIALS:
             _slot_index(ob, _gp_material(*TOOL_MATERIALS[tool]))

@@ -33,6 +33,8 @@ def frame_sheet(context):
     size = max(s.size_x, s.size_y) * s.voxel_size_mm / 1000.0
     space.clip_start = size / 1000.0
     space.clip_end = size * 1000.0
+    space.shading.type = 'SOLID'
+    space.shading.color_type = 'TEXTURE'      # the baked sheet (preview texture) under the strokes
     r3d = space.region_3d
     with context.temp_override(area=area, region=region):
         bpy.ops.view3d.view_axis(type='TOP')

@@ -159,7 +159,7 @@ class PENCILVOX_PT_pencils(_Panel, bpy.types.Panel):
         col = layout.column()
         col.use_property_split = True
         col.use_property_decorate = False
-        col.row().prop(p, "color_mode", expand=True)
+        col.prop(p, "color_mode")
         if p.color_mode == 'KS':
             col.prop(p, "k")
             col.prop(p, "s")

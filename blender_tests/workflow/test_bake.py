@@ -52,6 +52,12 @@ def test_first_bake_makes_two_volumes(sheet, pv):
                         if n.bl_idname == "ShaderNodeAttribute"}
     assert attrs(paper) == {"pulp", "talc"} and attrs(pig) == {"pigment_k", "pigment_s"}
     assert s.bake.baked_operations == 3
+    # The sheet in the 3D view: a plane with the preview, not rendered.
+    plane = bpy.data.objects["Pencilvox Sheet"]
+    assert plane.hide_render and plane.data.materials[0].node_tree.nodes["pv_preview"].image == \
+        bpy.data.images["Pencilvox Preview"]
+    assert tuple(bpy.data.images["Pencilvox Preview"].size) == (96, 64)
+    assert plane.dimensions[0] == pytest.approx(96 * 2e-5)
     assert json.loads(s.bake.baked_document)["operations"] == \
         json.loads(json.dumps(__import__("pencilvox").drawing.build_document(sheet)[0]))["operations"]
 
@@ -92,26 +98,27 @@ def test_changed_paper_bakes_everything_again(sheet, pv):
 
 
 def test_water_strokes(sheet, pv):
-    """Water goes into the document; the solver applies it once the water tool
-    has landed, until then the bake is refused with a report naming the tool."""
+    """Water strokes go into the document and the solver moves soluble pigment
+    with them; the incremental bake (water after pencil) equals a full bake."""
     from pencilvox import drawing
-    _strokes(sheet, 2, 8, red_material())
-    add_stroke(sheet, "water", [(6, 10), (90, 12)], [0.7, 0.7], line_width=20)
+    s = sheet.pencilvox
+    s.pencils["Red"].water_soluble = 1.0
+    s.pencils["Red"].binder = 0.1
+    _strokes(sheet, 4, 8, red_material())
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    before = pv.read_vdb(os.path.join(bpy.path.abspath(s.bake.cache_dir), "canvas.vdb"))
+    s.water_tool.water = 1.0
+    s.water_tool.kernel_length = 30
+    add_stroke(sheet, "water", [(6, 14), (90, 16)], [0.9, 0.9], line_width=20)
     doc, _ = drawing.build_document(sheet)
-    assert doc["operations"][-1]["tool"] == "water"
-    try:
-        pv.validate_document(json.dumps(doc))
-        water = True
-    except ValueError as exc:
-        assert "water" in str(exc)
-        water = False
-    if water:
-        assert bpy.ops.pencilvox.bake() == {'FINISHED'}
-        _same(_canvas(pv, sheet), pv.draw(json.dumps(doc)))
-    else:
-        with pytest.raises(RuntimeError, match="water"):
-            bpy.ops.pencilvox.bake()
-        assert sheet.pencilvox.paper_object is None     # nothing half-made
+    assert doc["operations"][-1]["tool"] == "water" and doc["operations"][-1]["water"] == 1.0
+    pv.validate_document(json.dumps(doc))          # the solver has the water tool
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    assert "1 new stroke" in s.bake.status
+    after = _canvas(pv, sheet)
+    _same(after, pv.draw(json.dumps(doc)))
+    assert not np.array_equal(after.pigment(), before.pigment())   # the water moved pigment
+    assert after.total_pigment() <= before.total_pigment() + 1e-6
 
 
 def test_cancel_keeps_previous_result(sheet, pv):

@@ -93,7 +93,7 @@ def baked_document(pv, cache_dir):
 class BakeJob:
     """Carry out a BakePlan into ``cache_dir``; run() in a worker thread."""
 
-    def __init__(self, pv, plan, cache_dir, max_memory_gib=16.0):
+    def __init__(self, pv, plan, cache_dir, max_memory_gib=16.0, preview_paper=None):
         self.pv = pv
         self.plan = plan
         self.cache_dir = cache_dir
@@ -106,6 +106,8 @@ class BakeJob:
         self.finished = False
         self.paper_rewritten = False
         self.document = None          # the canvas's document after success (JSON text)
+        self.preview_paper = preview_paper  # a paper look: also render the native preview
+        self.preview = None           # float32 [row, column, 3] when asked for
         self.seconds = 0.0
         self._thread = None
         self._lock = threading.Lock()
@@ -139,6 +141,8 @@ class BakeJob:
             return stage, base + (0.9 - base) * f, "stroke %d / %d" % (done, n)
         if stage == "writing":
             return stage, 0.95, "writing the canvas"
+        if stage == "preview":
+            return stage, 0.98, "preview"
         if stage == "reading":
             return stage, 0.0, "reading the saved canvas"
         return stage, 1.0 if self.finished else 0.0, stage
@@ -184,6 +188,9 @@ class BakeJob:
             pv.write_pigment_vdb(d, self.pigment_path)
             self.document = d.document
             _CANVASES[key] = d
+            if self.preview_paper:
+                self.stage = "preview"
+                self.preview = pv.preview(d, paper=self.preview_paper)
             self.stage = "done"
         except pv.Cancelled:
             self.cancelled = True

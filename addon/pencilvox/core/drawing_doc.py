@@ -237,7 +237,7 @@ def plan_bake(baked: Optional[Dict], new: Dict) -> BakePlan:
     new = normalized(new)
     ops = new.get("operations", [])
     if baked is None:
-        return BakePlan("full", new, len(ops), len(ops), "no canvas yet")
+        return BakePlan("full", new, len(ops), len(ops), "first bake")
     baked = normalized(baked)
     if baked.get("seed", 1) != new.get("seed", 1):
         return BakePlan("full", new, len(ops), len(ops), "the seed changed")
