@@ -47,7 +47,7 @@ def test_native_side_compiles_the_same_file():
 # Reference values, also asserted in native/tests/test_preview.cpp
 # (PaperLooks.OpticalDepthMatchesTheAddon): keep the two lists equal.
 REFERENCE_DEPTHS = [("white", 0.55, 0.5, 5.165), ("white", 0.8, 0.5, 32.24),
-                    ("brown", 0.6, 0.5, 16.18), ("washi", 0.5, 0.5, 1.9625),
+                    ("brown", 0.6, 0.5, 16.18), ("washi", 0.5, 0.5, 2.9),
                     ("washi", 0.3, 0.4, 0.24)]
 
 

@@ -83,7 +83,7 @@ TEST(PaperLooks, OpticalDepthMatchesTheAddon) {
     float occupancy, threshold, depth;
   };
   for (const Ref& r : {Ref{"white", 0.55f, 0.5f, 5.165f}, Ref{"white", 0.8f, 0.5f, 32.24f},
-                       Ref{"brown", 0.6f, 0.5f, 16.18f}, Ref{"washi", 0.5f, 0.5f, 1.9625f},
+                       Ref{"brown", 0.6f, 0.5f, 16.18f}, Ref{"washi", 0.5f, 0.5f, 2.9f},
                        Ref{"washi", 0.3f, 0.4f, 0.24f}})
     EXPECT_NEAR(find_paper_look(r.look)->optical_depth(r.occupancy, r.threshold), r.depth, 1e-3f) << r.look;
 }

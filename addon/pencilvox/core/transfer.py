@@ -68,7 +68,7 @@ function, color = linear R_inf of a thick stack:
   brown (kraft) paper (0.45, 0.30, 0.17), sRGB ~ #b39573, white's transfer
       function in brown (the model paper's figure 12a: same volume)
   washi (unbleached)  (0.88, 0.84, 0.72), sRGB ~ #f1ecdd, a soft ramp from
-      0.1 below the threshold over 0.4, 10 per voxel solid, 0.8 loose:
+      0.1 below the threshold over 0.4, 16 per voxel solid, 0.8 loose:
       translucent fibers with a soft edge (figure 13: the same volume,
       other rendering parameters)
 
