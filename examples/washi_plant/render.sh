@@ -15,4 +15,7 @@ for stage in pencil watered erased; do
 done
 /usr/bin/python3 "$here/side_by_side.py" -o "$out/stages.png" "$out/plant_pencil.png" "$out/plant_watered.png" \
   "$out/plant_erased.png"
-echo "Wrote $out/stages.png"
+# The leaf tip the eraser lifted, watered and erased, enlarged.
+/usr/bin/python3 "$here/side_by_side.py" -o "$out/tip.png" --crop 380,300,150,90 --scale 3 \
+  "$out/plant_watered.png" "$out/plant_erased.png"
+echo "Wrote $out/stages.png and $out/tip.png"
