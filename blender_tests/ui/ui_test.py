@@ -234,22 +234,26 @@ def steps():
     ob.hide_viewport = True
     add(10, 4000, pencil="Red")
     yield 0.3
-    with override():
-        r = bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
+    def long_bake():
+        with override():
+            r = bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
+        return r
+
+    def esc():
+        mx, my = win_region.x + win_region.width // 2, win_region.y + win_region.height // 2
+        simulate('MOUSEMOVE', x=mx, y=my)
+        simulate('ESC', 'PRESS', mx, my)
+        simulate('ESC', 'RELEASE', mx, my)
+
+    r = long_bake()
     check("long bake starts modal", r == {'RUNNING_MODAL'}, r)
     t = time.monotonic()
     while s.bake.is_baking and s.bake.progress <= 0.0 and time.monotonic() - t < 120:
         yield 0.05
-    redraw()
-    yield 0.2
     check("progress shows while baking", s.bake.is_baking and s.bake.progress > 0.0
           and "Esc" in s.bake.status and "stroke" in s.bake.status,
           "%.1f %% %s" % (s.bake.progress, s.bake.status))
-    screenshot("ui_panel_baking.png")
-    mx, my = win_region.x + win_region.width // 2, win_region.y + win_region.height // 2
-    simulate('MOUSEMOVE', x=mx, y=my)
-    simulate('ESC', 'PRESS', mx, my)
-    simulate('ESC', 'RELEASE', mx, my)
+    esc()
     t = time.monotonic()
     while s.bake.is_baking and time.monotonic() - t < 180:
         yield 0.1
@@ -259,6 +263,19 @@ def steps():
           and s.bake.baked_document == doc_before and pig.data.grids.is_loaded,
           "baked %d" % s.bake.baked_operations)
     check("Blender keeps running", bpy.context.window_manager.windows[0] is not None)
+    # Once more for the screenshot of the panel while it bakes, then Esc.
+    long_bake()
+    t = time.monotonic()
+    while s.bake.is_baking and s.bake.progress <= 0.0 and time.monotonic() - t < 120:
+        yield 0.05
+    redraw()
+    yield 0.2
+    screenshot("ui_panel_baking.png")
+    esc()
+    t = time.monotonic()
+    while s.bake.is_baking and time.monotonic() - t < 180:
+        yield 0.1
+    log("second long bake:", s.bake.status)
     # The artist undoes the 4000 strokes: the drawing is the baked one again.
     frame = layer.active_frame
     while len(frame.strokes) > n_after + 6:
@@ -269,7 +286,11 @@ def steps():
     with override():
         bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
     yield 0.3
-    check("then the canvas is up to date", s.bake.status.startswith("Up to date"), s.bake.status)
+    t = time.monotonic()
+    while s.bake.is_baking and time.monotonic() - t < 120:
+        yield 0.1
+    check("then the canvas holds the 7 strokes again", s.bake.status.startswith(("Up to date", "Baked"))
+          and s.bake.baked_operations == baked_before, s.bake.status)
 
     # -- 5. preview in an Image Editor
     with override():
