@@ -10,8 +10,7 @@ TYPES = ("PENCILVOX_OT_import_vdb", "PENCILVOX_OT_reload_vdb", "PENCILVOX_OT_set
          "PENCILVOX_OT_new_drawing", "PENCILVOX_OT_bake", "PENCILVOX_OT_preview",
          "PENCILVOX_OT_import_document", "PENCILVOX_OT_export_document",
          "PENCILVOX_PT_main", "PENCILVOX_PT_paper", "PENCILVOX_PT_pencils", "PENCILVOX_PT_tools",
-         "PENCILVOX_PT_canvas", "PENCILVOX_UL_pencils", "PencilvoxSettings", "PencilvoxPencil",
-         "PencilvoxPreferences")
+         "PENCILVOX_PT_canvas", "PENCILVOX_UL_pencils")
 
 
 def _operator_exists(name):
