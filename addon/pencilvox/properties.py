@@ -19,6 +19,7 @@ PAPER_ITEMS = [(key,) + transfer.PAPER_LABELS[key] for key in transfer.PAPER_PRE
 PRESET_ITEMS = [
     ("scan", "Scan", "Top-down orthographic camera, scanner-like light (45 degrees)"),
     ("raking", "Raking light", "Top-down orthographic camera, grazing sun (10 degrees) shows the relief"),
+    ("desk", "On a desk", "The sheet on a desk in a small 3D scene, perspective camera"),
 ]
 SHEET_PRESET_ITEMS = [(name, label, "%s (preset sheet %d x %d)" % (desc, size[0], size[1]))
                       for name, label, size, desc in dd.PAPER_PRESETS]

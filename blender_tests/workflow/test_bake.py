@@ -217,3 +217,7 @@ def test_render_sets_up_the_scan(sheet, pv):
     scene = bpy.context.scene
     assert scene.camera is not None and scene.camera.data.type == 'ORTHO'
     assert scene.render.engine == 'CYCLES'
+    scene.pencilvox.preset = "desk"
+    assert bpy.ops.pencilvox.render() == {'FINISHED'}
+    assert scene.camera.data.type == 'PERSP'
+    assert bpy.data.objects["Pencilvox Sheet"].hide_render      # the viewport sheet stays out of renders
