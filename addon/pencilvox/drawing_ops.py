@@ -35,6 +35,7 @@ def frame_sheet(context):
     space.clip_end = size * 1000.0
     space.shading.type = 'SOLID'
     space.shading.color_type = 'TEXTURE'      # the baked sheet (preview texture) under the strokes
+    space.shading.light = 'FLAT'              # ... in the preview's own colors
     r3d = space.region_3d
     with context.temp_override(area=area, region=region):
         bpy.ops.view3d.view_axis(type='TOP')

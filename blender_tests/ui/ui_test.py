@@ -32,6 +32,12 @@ ap.add_argument("--out", required=True)
 ap.add_argument("--timeout", type=float, default=600.0)
 ARGS = ap.parse_args(argv)
 os.makedirs(ARGS.out, exist_ok=True)
+# A clean start: a canvas cache left by an earlier run would make the first bake "up to date".
+import shutil  # noqa: E402
+for _name in os.listdir(ARGS.out):
+    _p = os.path.join(ARGS.out, _name)
+    if _name.startswith("ui_drawing"):
+        shutil.rmtree(_p) if os.path.isdir(_p) else os.remove(_p)
 
 sys.path.insert(0, os.path.join(REPO, "addon"))
 sys.path.insert(0, os.path.abspath(ARGS.module_dir))
