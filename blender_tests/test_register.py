@@ -5,7 +5,7 @@ import pytest
 
 OPERATORS = ("import_vdb", "reload_vdb", "setup_render", "new_drawing", "use_tool", "pencil_add",
              "pencil_remove", "import_document", "export_document", "bake", "bake_cancel",
-             "restore_canvas", "preview", "render")
+             "restore_canvas", "preview", "render", "clear_imported")
 TYPES = ("PENCILVOX_OT_import_vdb", "PENCILVOX_OT_reload_vdb", "PENCILVOX_OT_setup_render",
          "PENCILVOX_OT_new_drawing", "PENCILVOX_OT_bake", "PENCILVOX_OT_preview",
          "PENCILVOX_OT_import_document", "PENCILVOX_OT_export_document",

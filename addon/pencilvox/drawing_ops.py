@@ -233,6 +233,28 @@ class PENCILVOX_OT_export_document(bpy.types.Operator, ExportHelper):
         return {'FINISHED'}
 
 
+class PENCILVOX_OT_clear_imported(bpy.types.Operator):
+    """Forget the imported document's operations (and its Imported layer); the Grease Pencil strokes stay"""
+    bl_idname = "pencilvox.clear_imported"
+    bl_label = "Clear Imported Strokes"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.scene.pencilvox.bake.base_document)
+
+    def execute(self, context):
+        s = context.scene.pencilvox
+        n = len(json.loads(s.bake.base_document).get("operations", []))
+        s.bake.base_document = ""
+        ob = drawing.find_drawing(context.scene)
+        layer = ob.data.layers.get(gs.IMPORTED_LAYER) if ob is not None else None
+        if layer is not None:
+            ob.data.layers.remove(layer)
+        self.report({'INFO'}, "Cleared %d imported operations" % n)
+        return {'FINISHED'}
+
+
 def menu_import(self, context):
     self.layout.operator(PENCILVOX_OT_import_document.bl_idname, text="Pencilvox drawing (.json)")
 
@@ -242,4 +264,5 @@ def menu_export(self, context):
 
 
 CLASSES = [PENCILVOX_OT_new_drawing, PENCILVOX_OT_use_tool, PENCILVOX_OT_pencil_add,
-           PENCILVOX_OT_pencil_remove, PENCILVOX_OT_import_document, PENCILVOX_OT_export_document]
+           PENCILVOX_OT_pencil_remove, PENCILVOX_OT_import_document, PENCILVOX_OT_export_document,
+           PENCILVOX_OT_clear_imported]

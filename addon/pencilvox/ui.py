@@ -60,6 +60,10 @@ class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
             counts = drawing.stroke_counts(ob)
             total = sum(counts.values())
             layout.label(text="%d strokes, %d baked" % (total, s.bake.baked_operations), icon='STROKE')
+            if s.bake.base_document:
+                row = layout.row()
+                row.label(text="Imported strokes come first", icon='IMPORT')
+                row.operator("pencilvox.clear_imported", text="", icon='X')
         if s.bake.is_baking or bake.running_job() is not None:
             col = layout.column(align=True)
             col.prop(s.bake, "progress", text="Baking", slider=True)

@@ -55,6 +55,11 @@ def test_import_then_export_is_the_same_document(addon, tmp_path):
     assert layer.lock and len(layer.frames[0].strokes) == 4
     out, _ = _export(tmp_path)
     assert out == DOC
+    # Clearing the import leaves the paper and palette, not the operations.
+    assert bpy.ops.pencilvox.clear_imported() == {'FINISHED'}
+    assert "Imported" not in drawing.find_drawing(bpy.context.scene).data.layers
+    out, _ = _export(tmp_path, "cleared.json")
+    assert out["operations"] == [] and out["seed"] == 23 and out["paper"]["size"] == [80, 60]
 
 
 def test_export_import_export_with_new_strokes(addon, tmp_path, pv):
