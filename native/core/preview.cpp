@@ -154,9 +154,18 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   std::vector<int> steps_for(std::size_t(tallest) + 1, 0);
   for (int own = 0; own <= int(tallest); ++own)
     for (int step = 1; step <= reach && own + step * tan_el < tallest; ++step) steps_for[own] = step;
+  // Columns at least `margin` from every edge need no bounds checks.
+  int margin = 0;
+  for (const Step& s : steps) margin = std::max({margin, std::abs(s.di), std::abs(s.dj)});
   auto light_at = [&](int i, int j) {
-    const int own = h[std::size_t(j) * nx + i];
+    const std::size_t at = std::size_t(j) * nx + i;
+    const int own = h[at];
     const int n = steps_for[own];
+    if (i >= margin && j >= margin && i < nx - margin && j < ny - margin) {
+      for (int s = 0; s < n; ++s)
+        if (int(h[at + std::ptrdiff_t(steps[s].dj) * nx + steps[s].di]) - own > steps[s].rise) return shaded;
+      return lit;
+    }
     for (int s = 0; s < n; ++s) {
       const int si = i + steps[s].di, sj = j + steps[s].dj;
       if (si < 0 || sj < 0 || si >= nx || sj >= ny) break;
