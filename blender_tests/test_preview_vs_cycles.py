@@ -84,3 +84,16 @@ def test_preview_and_cycles_agree_where_the_pigment_is(pair):
     corr = float(np.corrcoef(a, b)[0, 1])
     print("red - green correlation preview / Cycles: %.3f" % corr)
     assert corr > 0.8, corr
+
+
+def test_brown_paper_differs_from_white_only_in_paper_regions(pair):
+    """The same volume under the white and the brown look (Cycles scan): bare
+    paper changes a lot, the red patch (pigment over the paper) hardly.
+    Measured: paper 0.89 (sum over channels of |white - brown|), patch 0.04."""
+    from conftest import PAPER, PATCH
+    white, brown = pair["white"][1], pair["brown"][1]
+    diff = lambda boxes: float(np.abs(np.mean([_region(white, b) for b in boxes], axis=0)
+                                      - np.mean([_region(brown, b) for b in boxes], axis=0)).sum())
+    paper, patch = diff(PAPER), diff((PATCH,))
+    print("white vs brown: paper %.3f, red patch %.3f" % (paper, patch))
+    assert paper > 0.5 and patch < 0.3 * paper, (paper, patch)
