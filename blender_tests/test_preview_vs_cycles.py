@@ -15,10 +15,10 @@ paper a little darker than its R_inf (0.90-0.93 sRGB for 0.96, see
 test_render.test_paper_renders_near_its_preset_color); the preview is a
 Kubelka-Munk column model with a shadow term.  Measured (preview - Cycles,
 sRGB; solver red patch, 8 samples, 2 busy cores):
-  white paper, paper region   (+0.046, +0.041, +0.029)
-  white paper, red patch      (-0.097, +0.063, +0.056)
-  brown paper, paper region   (-0.057, -0.043, -0.026)
-  brown paper, red patch      (-0.131, +0.036, +0.020)
+  white paper, paper region   (+0.035, +0.031, +0.020)
+  white paper, red patch      (-0.111, +0.057, +0.050)
+  brown paper, paper region   (-0.064, -0.049, -0.031)
+  brown paper, red patch      (-0.143, +0.031, +0.014)
 The red patch's red channel is the known residual: Cycles' radiative transfer
 lets more of the paper under a thin pigment layer through in the channel the
 pigment hardly absorbs than the Kubelka-Munk layers do.

@@ -128,8 +128,7 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   const float dx = std::cos(azimuth), dy = std::sin(azimuth);
   // Exposure: a lit column shows its reflectance (a calibrated scan).
   const float exposure = 1.f / (sin_el + PreviewLight::kAmbient);
-  const float lit = (sin_el + PreviewLight::kAmbient) * exposure;
-  const float shaded = (sin_el * PreviewLight::kShadowLight + PreviewLight::kAmbient) * exposure;
+  const float lit = 1.f, shaded = PreviewLight::kShadowLight;  // share of the sun
 
   const PaperOptics optics(*look, c.solid_threshold());
   const std::uint16_t* h = c.height_data();
@@ -154,6 +153,27 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   std::vector<int> steps_for(std::size_t(tallest) + 1, 0);
   for (int own = 0; own <= int(tallest); ++own)
     for (int step = 1; step <= reach && own + step * tan_el < tallest; ++step) steps_for[own] = step;
+  // Relief shading: the sun on the height field's slope (central differences
+  // dx, dy of whole voxels, clamped to +-kMaxSlope), Lambert relative to a
+  // flat column, the slope softened by kRelief; a table over (dx, dy).
+  constexpr int kMaxSlope = 8;
+  constexpr float kRelief = 0.5f;
+  const float sun[3] = {std::cos(elevation) * dx, std::cos(elevation) * dy, sin_el};
+  float slope_light[2 * kMaxSlope + 1][2 * kMaxSlope + 1];
+  for (int a = -kMaxSlope; a <= kMaxSlope; ++a)
+    for (int b = -kMaxSlope; b <= kMaxSlope; ++b) {
+      const float nx_ = -kRelief * 0.5f * a, ny_ = -kRelief * 0.5f * b;
+      const float n_dot_l = (nx_ * sun[0] + ny_ * sun[1] + sun[2]) / std::sqrt(nx_ * nx_ + ny_ * ny_ + 1.f);
+      slope_light[a + kMaxSlope][b + kMaxSlope] = std::max(0.f, n_dot_l) / sin_el;
+    }
+  auto slope_at = [&](int i, int j) {
+    const std::size_t at = std::size_t(j) * nx + i;
+    const int hx0 = h[i > 0 ? at - 1 : at], hx1 = h[i + 1 < nx ? at + 1 : at];
+    const int hy0 = h[j > 0 ? at - nx : at], hy1 = h[j + 1 < ny ? at + nx : at];
+    const int a = std::clamp(hx1 - hx0, -kMaxSlope, kMaxSlope), b = std::clamp(hy1 - hy0, -kMaxSlope, kMaxSlope);
+    return slope_light[a + kMaxSlope][b + kMaxSlope];
+  };
+
   // Columns at least `margin` from every edge need no bounds checks.
   int margin = 0;
   for (const Step& s : steps) margin = std::max({margin, std::abs(s.di), std::abs(s.dj)});
@@ -199,7 +219,8 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
               column_reflectance<true>(pulp + base, talc + base, depth, c.pigment_column(i, j), optics, out);
             else
               column_reflectance<false>(pulp + base, talc + base, depth, {}, optics, out);
-            const float light = light_at(i, j);
+            const float light =
+                (sin_el * light_at(i, j) * slope_at(i, j) + PreviewLight::kAmbient) * exposure;
             out[0] *= light, out[1] *= light, out[2] *= light;
           }
         }

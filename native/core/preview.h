@@ -12,9 +12,9 @@
 /// pigment adds K = pigment_k and S = pigment_s (one voxel is the unit
 /// thickness, as in the material: sigma_a = K / 2, sigma_s = 4/3 S).
 /// Light is single scattering from the sun plus ambient: the column's
-/// reflectance is lit by the sun, dimmed where relief along the sun's
-/// azimuth shades it, plus a sky term; the exposure makes a lit column show
-/// its reflectance, like the calibrated Cycles scan (a thick stack of white
+/// reflectance is lit by the sun on the height field's slope, dimmed where
+/// relief along the sun's azimuth shades it, plus a sky term; the exposure
+/// makes a lit flat column show its reflectance, like the calibrated Cycles scan (a thick stack of white
 /// paper renders its look's color).
 ///
 /// The image is the box filter of the columns' colors; every pixel is summed
