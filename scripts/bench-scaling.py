@@ -4,7 +4,8 @@
 against sheet area, and of a pencil pass against stroke count
 (native/bench/bench_scaling.cpp). Each size runs in a process of its own, so
 each peak RSS is its own. Writes the figures to docs/scaling.json, the plot
-to docs/scaling.png, and prints them as a Markdown table.
+to docs/scaling.png, and prints them as a Markdown table. Times are wall
+times and CPU times of all threads (less inflated by other processes' load).
 
     BUILD_DIR=build-bench bash scripts/build.sh
     /usr/bin/python3 scripts/bench-scaling.py --build-dir build-bench
@@ -45,7 +46,8 @@ def run_all(binary, series):
                 sys.exit("bench-scaling.py: %s failed" % name)
             run = r["runs"][0]
             points.append({"arg": int(m.group(1)), "megapixels": run["megapixels"], "strokes": run["strokes"],
-                           "time_s": r["times_s"][0], "peak_rss_mib": r["peak_rss_mib"],
+                           "time_s": r["times_s"][0], "cpu_s": r["cpu_times_s"][0],
+                           "peak_rss_mib": r["peak_rss_mib"],
                            "others_cores": r["others_cores"]})
         data["series"][key] = points
     data["machine_after"] = machine_line()
@@ -56,12 +58,13 @@ def print_table(data):
     for key, points in data["series"].items():
         print("%s:\n" % SERIES[key][1])
         x_name = "strokes" if key == "strokes" else "sheet"
-        print("| %s | megapixels | strokes | time | peak RSS | other load (cores) |" % x_name)
-        print("|---|---|---|---|---|---|")
+        print("| %s | megapixels | strokes | wall time | CPU time | peak RSS | other load (cores) |" % x_name)
+        print("|---|---|---|---|---|---|---|")
         for p in points:
             x = "%d" % p["strokes"] if key == "strokes" else "%d x %d" % (p["arg"], p["arg"] * 3 // 4)
-            print("| %s | %.2f | %d | %.2f s | %.0f MiB | %.1f |" % (
-                x, p["megapixels"], p["strokes"], p["time_s"], p["peak_rss_mib"], p["others_cores"]))
+            cpu = "%.2f s" % p["cpu_s"] if "cpu_s" in p else "-"
+            print("| %s | %.2f | %d | %.2f s | %s | %.0f MiB | %.1f |" % (
+                x, p["megapixels"], p["strokes"], p["time_s"], cpu, p["peak_rss_mib"], p["others_cores"]))
         print()
     print("Before: %s. After: %s." % (data["machine_before"], data["machine_after"]))
 
@@ -79,12 +82,17 @@ def plot(data, path):
         if not pts:
             continue
         x = [p["megapixels"] for p in pts]
-        axes[0][0].plot(x, [p["time_s"] for p in pts], "o-", color=color, label=label)
+        axes[0][0].plot(x, [p["time_s"] for p in pts], "o-", color=color, label=label + ", wall")
+        if all("cpu_s" in p for p in pts):
+            axes[0][0].plot(x, [p["cpu_s"] for p in pts], "s--", color=color, alpha=0.7, label=label + ", CPU")
         axes[1][0].plot(x, [p["peak_rss_mib"] for p in pts], "o-", color=color, label=label)
     pts = data["series"].get("strokes", [])
     if pts:
         x = [p["strokes"] for p in pts]
-        axes[0][1].plot(x, [p["time_s"] for p in pts], "o-", color="tab:red", label="pencil pass")
+        axes[0][1].plot(x, [p["time_s"] for p in pts], "o-", color="tab:red", label="pencil pass, wall")
+        if all("cpu_s" in p for p in pts):
+            axes[0][1].plot(x, [p["cpu_s"] for p in pts], "s--", color="tab:red", alpha=0.7,
+                            label="pencil pass, CPU (all threads)")
         axes[1][1].plot(x, [p["peak_rss_mib"] for p in pts], "o-", color="tab:red", label="pencil pass (paper included)")
     axes[0][0].set_title("against sheet area (W x 3W/4)")
     axes[0][1].set_title("against stroke count (2048 x 1536 x 6, width 8)")

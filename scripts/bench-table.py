@@ -7,12 +7,17 @@ verdict`, then the load the machine was under while they ran.
     BUILD_DIR=build-bench bash scripts/build.sh     # Release build with the benchmarks
     /usr/bin/python3 scripts/bench-table.py --build-dir build-bench [--repetitions 3] [--cycles] [--json out.json]
 
-Time is the best of --repetitions runs (the least disturbed; the median is
-shown too); peak RSS is the process's ru_maxrss, so it includes what the
+Time is the wall time, best of --repetitions runs (the least disturbed; the
+median is shown too), then the CPU time of all the process's threads per run
+(the benchmarks measure process CPU time), which other processes' load
+inflates far less. As it sums the threads, it is about the wall time an idle
+machine would give for serial work and up to twice that for work spread
+over both cores, so CPU time within a budget means the wall time would be
+too on an idle machine. The verdict goes by the wall time. Peak RSS is the process's ru_maxrss, so it includes what the
 benchmark sets up untimed (e.g. the paper under a pencil pass). The watering
 row reads a benchmark named like BM_Watering52 from any pencilvox_bench*
 binary once one exists. The Cycles row is opt-in (--cycles: it draws the
-pumpkin, then renders 800 x 600 at 16 samples through `pencilvox render`,
+pumpkin, then renders 800 x 600 at 8 samples through `pencilvox render`,
 a few minutes of both cores). Exit status 0 when every figure measured is
 within its budget, 1 otherwise.
 """
@@ -28,7 +33,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import ROOT, find_benchmark, machine_line, run_benchmark, run_measured  # noqa: E402
 
-CYCLES_SAMPLES = 16
+CYCLES_SAMPLES = 8  # the batch render's default
 
 # work, budget text, how to measure, limits (seconds, MiB); DESIGN section 8.
 ROWS = [
@@ -82,12 +87,17 @@ def measure_benchmark(row, binaries, repetitions):
         sys.stderr.write(r["output"])
         return {"measured": "failed (exit %d)" % r["returncode"], "rss": "", "verdict": "**failed**", "ok": False}
     best, median = min(r["times_s"]), statistics.median(r["times_s"])
+    cpu = min(r["cpu_times_s"])
     measured = fmt_time(best)
     if len(r["times_s"]) > 1:
         measured += " (best of %d, median %s)" % (len(r["times_s"]), fmt_time(median))
+    measured += "; CPU %s" % fmt_time(cpu)
     v = verdict(row, best, r["peak_rss_mib"])
+    if v != "ok" and "time" in row and best > row["time"] and cpu <= row["time"] and \
+            ("rss" not in row or r["peak_rss_mib"] <= row["rss"]):
+        v = "**over** on wall time only; CPU time within (load?)"
     return {"measured": measured, "rss": fmt_rss(r["peak_rss_mib"]), "verdict": v, "ok": v == "ok",
-            "best_s": best, "median_s": median, "peak_rss_mib": r["peak_rss_mib"], "benchmark": name,
+            "best_s": best, "median_s": median, "cpu_s": cpu, "peak_rss_mib": r["peak_rss_mib"], "benchmark": name,
             "binary": os.path.basename(binary), "others_cores": r["others_cores"], "wall_s": r["wall_s"]}
 
 
@@ -123,9 +133,13 @@ def measure_cycles(build_dir):
         return {"measured": "failed (exit %d)" % r["returncode"], "rss": "", "verdict": "**failed**", "ok": False}
     row = ROWS[-1]
     v = verdict(row, r["wall_s"], r["peak_rss_mib"])
-    return {"measured": fmt_time(r["wall_s"]) + " (whole `pencilvox render`, Blender start included)",
+    if v != "ok" and r["cpu_s"] <= row["time"]:
+        v = "**over** on wall time only; CPU time within (load?)"
+    return {"measured": fmt_time(r["wall_s"]) + "; CPU %s (the whole `pencilvox render`, Blender's start included)"
+            % fmt_time(r["cpu_s"]),
             "rss": fmt_rss(r["peak_rss_mib"]) + " (Blender)", "verdict": v, "ok": v == "ok",
-            "best_s": r["wall_s"], "peak_rss_mib": r["peak_rss_mib"], "others_cores": r["others_cores"],
+            "best_s": r["wall_s"], "cpu_s": r["cpu_s"], "peak_rss_mib": r["peak_rss_mib"],
+            "others_cores": r["others_cores"],
             "wall_s": r["wall_s"]}
 
 
@@ -165,7 +179,8 @@ def main():
     for r in results:
         work = r["work"]
         if r.get("benchmark"):
-            work += " (`%s %s`)" % (r["binary"], r["benchmark"].replace("/real_time", ""))
+            work += " (`%s %s`)" % (r["binary"], re.sub(r"/(real_time|process_time|iterations:\d+)", "",
+                                                         r["benchmark"]))
         elif r.get("oda"):
             work += " (`oda_vs_scipy.py`)"
         elif r.get("cycles") and "wall_s" in r:

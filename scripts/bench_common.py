@@ -68,8 +68,8 @@ def find_benchmark(binaries, pattern):
 def run_benchmark(binary, name, repetitions=1, extra=()):
     """Runs the one benchmark `name` of `binary` in a process of its own.
     Returns run_measured's dict plus `runs`: the Google Benchmark JSON entries
-    of its iterations (run_type 'iteration'), and `times_s`: their real times
-    in seconds."""
+    of its iterations (run_type 'iteration'), `times_s`: their real times in
+    seconds, and `cpu_times_s`: their CPU times."""
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as tmp:
         out_path = tmp.name
     try:
@@ -85,6 +85,9 @@ def run_benchmark(binary, name, repetitions=1, extra=()):
     scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
     result["runs"] = runs
     result["times_s"] = [b["real_time"] * scale[b.get("time_unit", "ns")] for b in runs]
+    # With MeasureProcessCPUTime (native/bench): CPU seconds of all threads
+    # per iteration, which other processes' load inflates far less.
+    result["cpu_times_s"] = [b["cpu_time"] * scale[b.get("time_unit", "ns")] for b in runs]
     return result
 
 

@@ -30,7 +30,7 @@ static void BM_ExportTable1(benchmark::State& state) {
   state.counters["file_MiB"] = double(std::filesystem::file_size(path)) / (1 << 20);
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_ExportTable1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportTable1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 static void BM_ImportTable1(benchmark::State& state) {
   const std::string path = bench_path();
@@ -38,7 +38,7 @@ static void BM_ImportTable1(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(read_drawing_vdb(path).canvas.pulp_data());
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_ImportTable1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ImportTable1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();
 
@@ -68,4 +68,4 @@ static void BM_OneStrokeAndExport1024(benchmark::State& state) {
   std::filesystem::remove(path);
   std::filesystem::remove(path + ".paper.vdb");
 }
-BENCHMARK(BM_OneStrokeAndExport1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OneStrokeAndExport1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();

@@ -20,8 +20,8 @@ static void BM_PaperPreset(benchmark::State& state, const char* preset) {
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
   state.counters["voxels"] = double(doc.paper.size_x) * doc.paper.size_y * doc.paper.depth;
 }
-BENCHMARK_CAPTURE(BM_PaperPreset, table1_1, "table1-1")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_PaperPreset, table1_2, "table1-2")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_PaperPreset, demo, "demo")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperPreset, table1_1, "table1-1")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperPreset, table1_2, "table1-2")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperPreset, demo, "demo")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();

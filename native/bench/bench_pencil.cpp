@@ -39,7 +39,7 @@ static void BM_PumpkinPencilPass(benchmark::State& state) {
   state.counters["strokes"] = double(doc.operations.size());
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
 }
-BENCHMARK(BM_PumpkinPencilPass)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_PumpkinPencilPass)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(2);
 
 // Budget (DESIGN 8): native preview 800 x 600 of the pumpkin <= 0.3 s.
 // cpu_ms: CPU time of all threads per image (getrusage), which a busy
@@ -61,6 +61,6 @@ static void BM_PumpkinPreview800x600(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(render_preview(d.canvas, options).rgb.data());
   state.counters["cpu_ms"] = 1e3 * (process_cpu_seconds() - cpu0) / double(state.iterations());
 }
-BENCHMARK(BM_PumpkinPreview800x600)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PumpkinPreview800x600)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();

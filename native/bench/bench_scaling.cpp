@@ -77,7 +77,7 @@ static void BM_ScalePaper(benchmark::State& state) {
 }
 BENCHMARK(BM_ScalePaper)
     ->Arg(512)->Arg(1024)->Arg(1448)->Arg(2048)->Arg(2896)->Arg(4096)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 
 static void BM_ScaleHatch(benchmark::State& state) {
   const int width = int(state.range(0));
@@ -100,7 +100,7 @@ static void BM_ScaleHatch(benchmark::State& state) {
 }
 BENCHMARK(BM_ScaleHatch)
     ->Arg(512)->Arg(1024)->Arg(1448)->Arg(2048)->Arg(2896)->Arg(4096)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 
 static void BM_ScaleStrokes(benchmark::State& state) {
   const int width = 2048, height = 1536;
@@ -123,6 +123,6 @@ static void BM_ScaleStrokes(benchmark::State& state) {
 }
 BENCHMARK(BM_ScaleStrokes)
     ->Arg(125)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Arg(4000)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -60,7 +60,7 @@ static void BM_Watering52(benchmark::State& state) {
   state.counters["dissolved"] = dissolved;
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
 }
-BENCHMARK(BM_Watering52)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_Watering52)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(2);
 
 static void BM_EraserPat(benchmark::State& state) {
   static const Document doc = split_watered().pencils;
@@ -81,6 +81,6 @@ static void BM_EraserPat(benchmark::State& state) {
     benchmark::DoNotOptimize(apply_eraser(d.canvas, pat, tolerance).removed);
   }
 }
-BENCHMARK(BM_EraserPat)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EraserPat)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();
