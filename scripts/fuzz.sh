@@ -52,8 +52,9 @@ for target in "${TARGETS[@]}"; do
     # A CI machine's files are gone with it: the log keeps the inputs
     # (recover one with `base64 -d > input`).
     for f in "$artifacts/$target"-*; do
-      [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] || continue
-      echo "fuzz.sh: $f, base64: $(base64 -w0 "$f")" >&2
+      if [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ]; then
+        echo "fuzz.sh: $f, base64: $(base64 -w0 "$f")" >&2
+      fi
     done
     status=1
     break

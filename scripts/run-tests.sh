@@ -36,9 +36,10 @@ else
   stage "fuzzing, ${PENCILVOX_FUZZ_SECONDS:-60} s per target (build-fuzz)" \
     bash scripts/fuzz.sh "${PENCILVOX_FUZZ_SECONDS:-60}"
 fi
-echo "run-tests.sh: wall times: $(IFS=';'; echo "${times[*]}" | sed 's/;/; /g')"
+join() { local IFS=';' s; s="$*"; echo "${s//;/; }"; }
+echo "run-tests.sh: wall times: $(join "${times[@]}")"
 if [ ${#failed[@]} -ne 0 ]; then
-  echo "run-tests.sh: FAILED: $(IFS=';'; echo "${failed[*]}" | sed 's/;/; /g')" >&2
+  echo "run-tests.sh: FAILED: $(join "${failed[@]}")" >&2
   exit 1
 fi
 echo "run-tests.sh: all passed"
