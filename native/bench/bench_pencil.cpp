@@ -7,9 +7,7 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "bench/bench_util.h"
 #include "core/document.h"
@@ -18,17 +16,8 @@
 
 using namespace pencilvox;
 
-namespace {
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-}  // namespace
-
 static void BM_PumpkinPencilPass(benchmark::State& state) {
-  const Document doc = parse_document(read(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin.json"));
+  const Document doc = parse_document(bench::read_text(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin.json"));
   for (auto _ : state) {
     state.PauseTiming();
     Drawing d = make_paper(doc);
@@ -50,7 +39,7 @@ static double process_cpu_seconds() {
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 static void BM_PumpkinPreview800x600(benchmark::State& state) {
-  static const Drawing d = draw_document(parse_document(read(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin.json")));
+  static const Drawing d = draw_document(parse_document(bench::read_text(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin.json")));
   std::unique_ptr<tbb::global_control> limit;
   if (state.range(0) > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, state.range(0));

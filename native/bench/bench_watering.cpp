@@ -7,8 +7,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "bench/bench_util.h"
 #include "core/document.h"
@@ -19,20 +17,13 @@ using namespace pencilvox;
 
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// The watered pumpkin's document split into its pencil pass and its waterings.
 struct Split {
   Document pencils, waterings;
 };
 
 Split split_watered() {
-  Split s{parse_document(read(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin_watered.json")), {}};
+  Split s{parse_document(bench::read_text(PENCILVOX_SOURCE_DIR "/examples/pumpkin/pumpkin_watered.json")), {}};
   s.waterings = s.pencils;
   auto& ops = s.pencils.operations;
   const auto first_water = std::find_if(ops.begin(), ops.end(), [](const Operation& op) { return op.tool == "water"; });
