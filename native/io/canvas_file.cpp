@@ -105,17 +105,28 @@ void write_file(const openvdb::GridPtrVec& grids, const openvdb::MetaMap& meta, 
 struct PigmentGrids {
   FloatGrid::Ptr amount;
   Vec3SGrid::Ptr k, s;
-  FloatGrid::Ptr soluble, binder;
-  openvdb::GridPtrVec all() const { return {amount, k, s, soluble, binder}; }
+  FloatGrid::Ptr soluble, binder;  ///< only with the medium
+  openvdb::GridPtrVec all() const {
+    openvdb::GridPtrVec v{amount, k, s};
+    if (soluble) v.push_back(soluble), v.push_back(binder);
+    return v;
+  }
 };
 
-/// The five pigment grids, built side by side (each walk of the tiles is
+/// What the pigment grids are for: rendering needs amount, K and S; the
+/// solver also needs the lead's medium (solubility and binder) to continue.
+enum class PigmentUse { Render, Solver };
+
+/// The pigment grids, built side by side (each walk of the tiles is
 /// independent); `visit` also sees every voxel, for the density grid.
 template <class F>
-PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr& xform, F&& visit) {
+PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr& xform, PigmentUse use, F&& visit) {
   PigmentGrids g{new_grid<FloatGrid>(kPigment, xform), new_grid<Vec3SGrid>(kPigmentK, xform),
-                 new_grid<Vec3SGrid>(kPigmentS, xform), new_grid<FloatGrid>(kPigmentSoluble, xform),
-                 new_grid<FloatGrid>(kPigmentBinder, xform)};
+                 new_grid<Vec3SGrid>(kPigmentS, xform), nullptr, nullptr};
+  if (use == PigmentUse::Solver) {
+    g.soluble = new_grid<FloatGrid>(kPigmentSoluble, xform);
+    g.binder = new_grid<FloatGrid>(kPigmentBinder, xform);
+  }
   tbb::parallel_invoke(
       [&] {
         auto a = g.amount->getAccessor();
@@ -137,6 +148,7 @@ PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr&
         });
       },
       [&] {
+        if (!g.soluble) return;
         // The lead's medium, for watering; zero where a dry pencil drew.
         auto aw = g.soluble->getAccessor();
         auto ab = g.binder->getAccessor();
@@ -156,7 +168,10 @@ openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
 
 void write_pigment_vdb(const Drawing& drawing, const std::string& path) {
   init_openvdb();
-  const PigmentGrids g = pigment_grids(drawing.canvas, canvas_transform(drawing.canvas), [](int, int, int, const PigmentVoxel&) {});
+  // A pigment-only file is a render layer, rewritten after every stroke:
+  // the solver's medium channels stay in the whole canvas file.
+  const PigmentGrids g = pigment_grids(drawing.canvas, canvas_transform(drawing.canvas), PigmentUse::Render,
+                                       [](int, int, int, const PigmentVoxel&) {});
   write_file(g.all(), file_metadata(drawing, "pigment"), path, /*compress=*/false);
 }
 
@@ -177,7 +192,7 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
                         occupancy[n] = c.pulp_data()[n] + c.talc_data()[n];
                     });
   std::vector<std::pair<Coord, float>> pigment_above_paper;
-  const PigmentGrids pigment = pigment_grids(c, xform, [&](int i, int j, int k, const PigmentVoxel& v) {
+  const PigmentGrids pigment = pigment_grids(c, xform, PigmentUse::Solver, [&](int i, int j, int k, const PigmentVoxel& v) {
     if (k < c.paper_depth()) occupancy[c.paper_index(i, j, k)] += v.amount;
     else pigment_above_paper.emplace_back(Coord(i, j, k), v.amount);
   });

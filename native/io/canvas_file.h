@@ -17,7 +17,8 @@ inline constexpr const char* kVdbFormat = "pencilvox.vdb/1";
 /// Writes every grid (compressed) and the metadata, atomically.
 void write_drawing_vdb(const Drawing& drawing, const std::string& path);
 
-/// Writes only the pigment grids (pigment, pigment_k, pigment_s) with the
+/// Writes only the pigment grids a renderer needs (pigment, pigment_k,
+/// pigment_s; not the solver's pigment_soluble and pigment_binder) with the
 /// same metadata and `pencilvox_layer` = "pigment": a small file an
 /// interactive session rewrites after each stroke while the paper file,
 /// written once, stays (DESIGN 7).

@@ -146,3 +146,8 @@ def test_watering_moves_soluble_pigment_and_its_medium(tmp_path):
     back = pv.read_vdb(path)
     assert np.array_equal(back.pigment_soluble(), wet.pigment_soluble())
     assert np.array_equal(back.pigment_binder(), wet.pigment_binder())
+    # The pigment-only file, rewritten per stroke, is a render layer: no solver channels.
+    pigment_only = str(tmp_path / "pigment.vdb")
+    pv.write_pigment_vdb(wet, pigment_only)
+    assert {g["name"] for g in pv.list_grids(pigment_only)} == \
+        {"pigment", "pigment_k", "pigment_s"}
