@@ -54,12 +54,8 @@ def _object(scene, name, data):
     return ob
 
 
-def setup_camera(scene, info):
-    f = framing.scan_camera(info.size_x, info.size_y, info.size_z, info.voxel_size_m)
-    cam = bpy.data.cameras.get(CAMERA_NAME) or bpy.data.cameras.new(CAMERA_NAME)
-    cam.type = 'ORTHO'
-    cam.ortho_scale = f.ortho_scale
-    cam.sensor_fit = f.sensor_fit
+def _place_camera(scene, cam, f):
+    """The camera object at framing f's clip range, location and rotation, made the scene's camera."""
     cam.clip_start = f.clip_start
     cam.clip_end = f.clip_end
     cam.shift_x = cam.shift_y = 0.0
@@ -70,6 +66,15 @@ def setup_camera(scene, info):
     ob.scale = (1.0, 1.0, 1.0)
     scene.camera = ob
     return ob
+
+
+def setup_camera(scene, info):
+    f = framing.scan_camera(info.size_x, info.size_y, info.size_z, info.voxel_size_m)
+    cam = bpy.data.cameras.get(CAMERA_NAME) or bpy.data.cameras.new(CAMERA_NAME)
+    cam.type = 'ORTHO'
+    cam.ortho_scale = f.ortho_scale
+    cam.sensor_fit = f.sensor_fit
+    return _place_camera(scene, cam, f)
 
 
 def setup_sun(scene, elevation_deg, azimuth_deg, irradiance=SHEET_IRRADIANCE):
@@ -150,15 +155,7 @@ def setup_desk_camera(scene, info, elevation_deg=framing.DESK_CAMERA_ELEVATION_D
     cam.lens = f.lens_mm
     cam.sensor_width = f.sensor_mm
     cam.sensor_fit = 'HORIZONTAL'
-    cam.clip_start = f.clip_start
-    cam.clip_end = f.clip_end
-    cam.shift_x = cam.shift_y = 0.0
-    ob = _object(scene, CAMERA_NAME, cam)
-    ob.location = f.location
-    ob.rotation_mode = 'XYZ'
-    ob.rotation_euler = f.rotation_euler
-    ob.scale = (1.0, 1.0, 1.0)
-    scene.camera = ob
+    ob = _place_camera(scene, cam, f)
     return ob, f
 
 
