@@ -44,11 +44,15 @@ for target in "${TARGETS[@]}"; do
   artifacts="$BUILD_DIR/fuzz-artifacts"
   mkdir -p "$work" "$artifacts"
   echo "== fuzz_$target for ${SECONDS_PER_TARGET} s"
+  # libFuzzer's progress lines (thousands) go to a log so that a CI log's end
+  # stays readable; its final stats, or the report of a failure, are printed.
+  log="$BUILD_DIR/fuzz-$target.log"
   # shellcheck disable=SC2086
   if ! "$BUILD_DIR/native/fuzz/fuzz_$target" -max_total_time="$SECONDS_PER_TARGET" -timeout=30 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/$target-" "${extra[@]}" \
-      ${FUZZ_FLAGS:-} "$work" "native/fuzz/corpus/$corpus" "native/fuzz/regressions/$corpus"; then
-    echo "fuzz.sh: fuzz_$target failed; the input is in $artifacts/ (see docs/TESTING.md)" >&2
+      ${FUZZ_FLAGS:-} "$work" "native/fuzz/corpus/$corpus" "native/fuzz/regressions/$corpus" >"$log" 2>&1; then
+    grep -v -E '^#[0-9]+[[:space:]]+(NEW|REDUCE|pulse)' "$log" | tail -n 80 >&2
+    echo "fuzz.sh: fuzz_$target failed; the input is in $artifacts/, the whole log in $log (see docs/TESTING.md)" >&2
     # A CI machine's files are gone with it: the log keeps the inputs
     # (recover one with `base64 -d > input`).
     for f in "$artifacts/$target"-*; do
@@ -59,5 +63,6 @@ for target in "${TARGETS[@]}"; do
     status=1
     break
   fi
+  grep -E '^(#[0-9]+[[:space:]]+DONE|Done |stat::)' "$log" || true
 done
 exit $status

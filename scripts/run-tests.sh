@@ -37,6 +37,14 @@ else
     bash scripts/fuzz.sh "${PENCILVOX_FUZZ_SECONDS:-60}"
 fi
 join() { local IFS=';' s; s="$*"; echo "${s//;/; }"; }
+# A CI log is read from its end: name the ctest tests that failed there and
+# run them once more with their output, which tells a flaky test (passes
+# again) from a broken one. Their status stays failed either way.
+failed_log="$BUILD_DIR/Testing/Temporary/LastTestsFailed.log"
+if [[ " ${failed[*]} " == *" build and ctest "* ]] && [ -s "$failed_log" ]; then
+  echo "== run-tests.sh: ctest tests that failed: $(cut -d: -f2 "$failed_log" | tr '\n' ' ')"
+  ctest --test-dir "$BUILD_DIR" --rerun-failed --output-on-failure --timeout 1800 || true
+fi
 echo "run-tests.sh: wall times: $(join "${times[@]}")"
 if [ ${#failed[@]} -ne 0 ]; then
   echo "run-tests.sh: FAILED: $(join "${failed[@]}")" >&2
