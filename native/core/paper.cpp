@@ -9,6 +9,10 @@
 #include <cmath>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/error.h"
 #include "core/rng.h"
 
@@ -241,6 +245,15 @@ class PaperBuilder {
 
   // ---- scan conversion ------------------------------------------------------
   void rasterize(ProgressSink& progress) {
+    // Every preset has 6 layers: with the depth known at compile time the
+    // layer loop of each column visit unrolls into a few vector operations.
+    if (p_.depth == 6) rasterize_stripes<6>(progress);
+    else rasterize_stripes<0>(progress);
+  }
+
+  /// Depth: the paper layers if fixed at compile time, 0 for p_.depth.
+  template <int Depth>
+  void rasterize_stripes(ProgressSink& progress) {
     const int stripes = static_cast<int>(rod_bins_.size());
     std::atomic<int> done{0};
     std::atomic<bool> cancelled{false};
@@ -248,8 +261,10 @@ class PaperBuilder {
       for (int s = range.begin(); s < range.end(); ++s) {
         if (cancelled.load()) return;
         const int i0 = s * kStripe, i1 = std::min(p_.size_x, i0 + kStripe);
-        for (const Placement& pl : rod_bins_[static_cast<std::size_t>(s)]) draw_rod(rods_[pl.index], pl, i0, i1);
-        for (const Placement& pl : disk_bins_[static_cast<std::size_t>(s)]) draw_disk(disks_[pl.index], pl, i0, i1);
+        for (const Placement& pl : rod_bins_[static_cast<std::size_t>(s)])
+          draw_rod<Depth>(rods_[pl.index], pl, i0, i1);
+        for (const Placement& pl : disk_bins_[static_cast<std::size_t>(s)])
+          draw_disk<Depth>(disks_[pl.index], pl, i0, i1);
         const int n = ++done;
         if (!progress.update(0.9 * n / stripes)) cancelled.store(true);
       }
@@ -258,38 +273,84 @@ class PaperBuilder {
   }
 
   /// Adds density x overlap of [lo, hi) with each layer to one column.
+  template <int Depth>
   void add_interval(float* column, float lo, float hi, float density) const {
+#if defined(__SSE2__)
+    // The sheets of every preset have 6 layers; GCC unrolls a fixed 6 into
+    // scalar code, 35 % slower for the whole paper, so 6 layers are two
+    // vectors by hand. Same operations per layer, so the same sums.
+    if constexpr (Depth == 6) {
+      const __m128 vlo = _mm_set1_ps(lo), vhi = _mm_set1_ps(hi), vd = _mm_set1_ps(density);
+      const auto add = [&](float k) {  // layers k .. k+3
+        const __m128 k0 = _mm_add_ps(_mm_set1_ps(k), _mm_setr_ps(0.f, 1.f, 2.f, 3.f));
+        const __m128 k1 = _mm_add_ps(k0, _mm_set1_ps(1.f));
+        const __m128 overlap = _mm_sub_ps(_mm_min_ps(k1, vhi), _mm_max_ps(k0, vlo));
+        return _mm_mul_ps(vd, _mm_max_ps(overlap, _mm_setzero_ps()));
+      };
+      _mm_storeu_ps(column, _mm_add_ps(_mm_loadu_ps(column), add(0.f)));
+      double* tail = reinterpret_cast<double*>(column + 4);  // layers 4, 5 as the low half
+      const __m128 sum = _mm_add_ps(_mm_castpd_ps(_mm_load_sd(tail)), add(4.f));
+      _mm_store_sd(tail, _mm_castps_pd(sum));
+      return;
+    }
+#endif
     // Branch-free over the few paper layers: the compiler vectorises it and
     // no mispredicted loop bounds stall the scan.
-    const int depth = p_.depth;
+    const int depth = Depth > 0 ? Depth : p_.depth;
     for (int k = 0; k < depth; ++k) {
       const float overlap = std::min(hi, float(k + 1)) - std::max(lo, float(k));
       column[k] += density * std::max(overlap, 0.f);
     }
   }
 
-  /// Solves lo <= a * y + b <= hi for y, intersecting [y0, y1].
-  static void clip_linear(float a, float b, float lo, float hi, float& y0, float& y1) {
-    if (std::fabs(a) < 1e-7f) {
-      if (b < lo || b > hi) y1 = y0 - 1.f;
+  /// The y where lo <= a * y + px * b_per_px <= hi, for each column line px:
+  /// [lo_at0 + px * slope, hi_at0 + px * slope], so the divisions are made
+  /// once per rod segment rather than once per column line.
+  struct LinearClip {
+    bool flat;  // a == 0: the constraint holds for every y or for none
+    float lo_at0, hi_at0, slope;
+  };
+  static LinearClip make_clip(float a, float b_per_px, float lo, float hi) {
+    if (std::fabs(a) < 1e-7f) return {true, lo, hi, b_per_px};
+    const float inv = 1.f / a;
+    float ya = lo * inv, yb = hi * inv;
+    if (ya > yb) std::swap(ya, yb);
+    return {false, ya, yb, -b_per_px * inv};
+  }
+  /// Intersects [y0, y1] with the clip's range at px; empties it (y1 < y0) if none.
+  static void apply(const LinearClip& c, float px, float& y0, float& y1) {
+    if (c.flat) {
+      const float b = px * c.slope;
+      if (b < c.lo_at0 || b > c.hi_at0) y1 = y0 - 1.f;
       return;
     }
-    float ya = (lo - b) / a, yb = (hi - b) / a;
-    if (ya > yb) std::swap(ya, yb);
-    y0 = std::max(y0, ya);
-    y1 = std::min(y1, yb);
+    y0 = std::max(y0, c.lo_at0 + px * c.slope);
+    y1 = std::min(y1, c.hi_at0 + px * c.slope);
   }
 
+  template <int Depth>
   void draw_rod(const Rod& rod, const Placement& pl, int i0, int i1) {
+    const int depth = Depth > 0 ? Depth : p_.depth;
     const float cx = rod.cx + pl.shift_x, cy = rod.cy + pl.shift_y;
     const float* knots = knots_.data() + std::size_t(rod.first_knot) * 3;
     const int segments = static_cast<int>(rod.knot_count) - 1;
     const float step = segments > 1 ? kKnotStep : 2 * rod.half_length;
     const float inv_step = 1.f / std::max(step, 1e-3f);
     float* pulp = canvas_.pulp_data();
+    // A rod crosses many stripes and meets each in a few of its segments:
+    // those whose t can put a column within the rod's reach of [i0, i1).
+    // (Only a pruning: each segment is clipped to the stripe below.)
+    int m_first = 0, m_last = segments - 1;
+    if (std::fabs(rod.ux) > 0.05f) {
+      const float margin = rod.reach * std::fabs(rod.uy) + 1.f;
+      float ta = (i0 - margin - cx) / rod.ux, tb = (i1 + margin - cx) / rod.ux;
+      if (ta > tb) std::swap(ta, tb);
+      m_first = std::max(m_first, static_cast<int>(std::floor((ta + rod.half_length) * inv_step)));
+      m_last = std::min(m_last, static_cast<int>(std::floor((tb + rod.half_length) * inv_step)));
+    }
     // One knot segment at a time, each clipped to its own reach around its
     // own wander, so the loops visit little more than the rod itself.
-    for (int m = 0; m < segments; ++m) {
+    for (int m = m_first; m <= m_last; ++m) {
       const float* a = knots + 3 * m;
       const float t0 = m * step, t1 = std::min(2 * rod.half_length, (m + 1) * step);
       if (t1 <= t0) continue;
@@ -304,40 +365,53 @@ class PaperBuilder {
       const float x_hi = std::max(std::max(xs[0], xs[1]), std::max(xs[2], xs[3])) + cx;
       const int ia = std::max(i0, static_cast<int>(std::floor(x_lo - 0.5f)));
       const int ib = std::min(i1, static_cast<int>(std::ceil(x_hi + 0.5f)));
+      if (ia >= ib) continue;
+      const LinearClip side = make_clip(rod.ux, -rod.uy, d_lo, d_hi);
+      const LinearClip along = make_clip(rod.uy, rod.ux, ta, tb);
+      // Linear in t along the segment: radius, wander and cut as r0 + t * dr.
+      const float dr = (a[3] - a[0]) * inv_step, dw = (a[4] - a[1]) * inv_step, dc = (a[5] - a[2]) * inv_step;
+      const float r0 = a[0] - t0 * dr, w0 = a[1] - t0 * dw, c0 = a[2] - t0 * dc;
+      const bool cut_segment = std::min(a[2], a[5]) < 0.5f * kNoCut;
       for (int i = ia; i < ib; ++i) {
         const float px = i + 0.5f - cx;
         float y0 = -1e30f, y1 = 1e30f;
-        clip_linear(rod.ux, -px * rod.uy, d_lo, d_hi, y0, y1);
-        clip_linear(rod.uy, px * rod.ux, ta, tb, y0, y1);
+        apply(side, px, y0, y1);
+        apply(along, px, y0, y1);
         if (y1 < y0) continue;
         const int ja = std::max(0, static_cast<int>(std::ceil(y0 + cy - 0.5f)));
         const int jb = std::min(p_.size_y - 1, static_cast<int>(std::floor(y1 + cy - 0.5f)));
         float* column = pulp + canvas_.paper_index(i, std::max(ja, 0), 0);
-        for (int j = ja; j <= jb; ++j, column += p_.depth) {
-          const float py = j + 0.5f - cy;
-          const float t = px * rod.ux + py * rod.uy + rod.half_length;
+        // t and the sideways offset are linear in j as well.
+        const float py_a = ja + 0.5f - cy;
+        const float t_a = px * rod.ux + py_a * rod.uy + rod.half_length;
+        const float s_a = -px * rod.uy + py_a * rod.ux;
+        for (int j = ja; j <= jb; ++j, column += depth) {
+          const float dj = float(j - ja);
+          const float t = t_a + dj * rod.uy;
           if (t < t0 || t >= t1) continue;  // each column belongs to one segment
-          const float f = (t - t0) * inv_step;
-          const float radius = a[0] + (a[3] - a[0]) * f;
-          const float e = -px * rod.uy + py * rod.ux - (a[1] + (a[4] - a[1]) * f);
+          const float radius = r0 + t * dr;
+          const float e = s_a + dj * rod.ux - (w0 + t * dw);
           if (std::fabs(e) >= radius) continue;
           const float half = std::sqrt(radius * radius - e * e);
           const float zc = rod.cz + rod.slope * (t - rod.half_length);
           float lo = zc - half, hi = zc + half;
-          const float cut = a[2] + (a[5] - a[2]) * f;
-          if (cut < 0.5f * kNoCut) {
-            // Keep the part of the cross-section with e*cos + dz*sin <= cut*radius.
-            const float limit = cut * radius - e * rod.cut_cos;
-            if (rod.cut_sin > 0.05f) hi = std::min(hi, zc + limit / rod.cut_sin);
-            else if (rod.cut_sin < -0.05f) lo = std::max(lo, zc + limit / rod.cut_sin);
-            else if (limit < 0.f) continue;
+          if (cut_segment) {
+            const float cut = c0 + t * dc;
+            if (cut < 0.5f * kNoCut) {
+              // Keep the part of the cross-section with e*cos + dz*sin <= cut*radius.
+              const float limit = cut * radius - e * rod.cut_cos;
+              if (rod.cut_sin > 0.05f) hi = std::min(hi, zc + limit / rod.cut_sin);
+              else if (rod.cut_sin < -0.05f) lo = std::max(lo, zc + limit / rod.cut_sin);
+              else if (limit < 0.f) continue;
+            }
           }
-          if (hi > lo) add_interval(column, lo, hi, rod.density);
+          if (hi > lo) add_interval<Depth>(column, lo, hi, rod.density);
         }
       }
     }
   }
 
+  template <int Depth>
   void draw_disk(const Disk& disk, const Placement& pl, int i0, int i1) {
     const float cx = disk.cx + pl.shift_x, cy = disk.cy + pl.shift_y;
     const float reach = disk.radius + 0.5f;
@@ -356,7 +430,7 @@ class PaperBuilder {
         // Anti-aliased rim: the share of the column inside the disk edge.
         const float coverage = std::clamp(disk.radius - std::sqrt(px * px + py * py) + 0.5f, 0.f, 1.f);
         if (coverage <= 0.f) continue;
-        add_interval(talc + canvas_.paper_index(i, j, 0), lo, hi, disk.density * coverage);
+        add_interval<Depth>(talc + canvas_.paper_index(i, j, 0), lo, hi, disk.density * coverage);
       }
     }
   }
@@ -364,7 +438,11 @@ class PaperBuilder {
   /// Densities on a grid of 1/4096: far finer than any optical effect, and
   /// the zero low bits let the compressed .vdb shrink by half (exact either
   /// way). 1 - p stays on the grid, so (L - P) U P stays exact too.
-  static float quantize(float v) { return std::round(v * 4096.f) * (1.f / 4096.f); }
+  /// Rounds half up (v >= 0: densities are), branch-free and without the
+  /// library call std::round costs on baseline x86-64.
+  static float quantize(float v) {
+    return static_cast<float>(static_cast<std::int32_t>(v * 4096.f + 0.5f)) * (1.f / 4096.f);
+  }
 
   /// Clamps the sums and applies (L - P) U P: talc only where pulp left room.
   void combine() {

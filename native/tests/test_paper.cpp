@@ -145,3 +145,28 @@ TEST(Paper, MemoryLimitNamesTheSize) {
     EXPECT_NE(std::string(e.what()).find("30000 x 30000 x 200 canvas needs 1342.81 GiB, more than the limit of 1.00 GiB"), std::string::npos) << e.what();
   }
 }
+
+// Presets have 6 layers, which the scan conversion handles with vectors of
+// fixed size; any other depth takes the general path, checked here.
+TEST(Paper, AnyOtherDepthIsSeededDenseAtTheBackAndPorous) {
+  const Document doc = small_paper_document(21, R"("depth": 9)");
+  const Drawing one = paper_with_threads(doc, 1);
+  const Drawing two = paper_with_threads(doc, 2);
+  EXPECT_TRUE(same_paper(one.canvas, two.canvas));
+  const Canvas& c = one.canvas;
+  ASSERT_EQ(c.paper_depth(), 9);
+  std::vector<double> layer(9, 0.0);
+  for (int i = 0; i < c.size_x(); ++i)
+    for (int j = 0; j < c.size_y(); ++j)
+      for (int k = 0; k < 9; ++k) {
+        const float p = c.pulp(i, j, k), t = c.talc(i, j, k);
+        ASSERT_GE(p, 0.f);
+        ASSERT_LE(p + t, 1.f + 1e-6f);
+        layer[static_cast<std::size_t>(k)] += p;
+      }
+  // Fibers are centred up to half a radius below the top: the top layer
+  // holds far less pulp than the middle of the sheet, and the sheet is porous.
+  EXPECT_GT(layer[4], 2 * layer[8]);
+  EXPECT_GT(layer[8], 0.0);
+  EXPECT_GT(measure_composition(c).air_share, 0.05);
+}
