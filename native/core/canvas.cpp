@@ -110,6 +110,13 @@ double Canvas::total_pigment() const {
   return sum;
 }
 
+std::vector<std::size_t> Canvas::pigment_tile_slots() const {
+  std::vector<std::size_t> slots;
+  for (std::size_t n = 0; n < tiles_.size(); ++n)
+    if (tiles_[n]) slots.push_back(n);
+  return slots;
+}
+
 std::size_t Canvas::allocated_tiles() const {
   std::size_t n = 0;
   for (const auto& t : tiles_) n += t != nullptr;

@@ -122,6 +122,14 @@ class Canvas {
   /// in a fixed order: f(i, j, k, const PigmentVoxel&).
   template <class F>
   void for_each_pigment(F&& f) const;
+  /// The allocated pigment tiles, as slots in the order for_each_pigment
+  /// visits them. A tile holds kTile x kTile whole columns, its corner at
+  /// multiples of kTile.
+  std::vector<std::size_t> pigment_tile_slots() const;
+  /// for_each_pigment over one tile of pigment_tile_slots(). Tiles share no
+  /// voxel, so different tiles may be walked concurrently.
+  template <class F>
+  void for_each_pigment_in_tile(std::size_t slot, F&& f) const;
   /// Sum of all pigment amounts, accumulated in double in a fixed order.
   double total_pigment() const;
   std::size_t allocated_tiles() const;
@@ -179,25 +187,29 @@ struct Canvas::Tile {
 };
 
 template <class F>
-void Canvas::for_each_pigment(F&& f) const {
-  for (int tj = 0; tj < tiles_y_; ++tj)
-    for (int ti = 0; ti < tiles_x_; ++ti) {
-      const Tile* t = tiles_[static_cast<std::size_t>(tj) * tiles_x_ + ti].get();
-      if (!t) continue;
-      for (int li = 0; li < kTile; ++li) {
-        const int i = ti * kTile + li;
-        if (i >= size_x()) break;
-        for (int lj = 0; lj < kTile; ++lj) {
-          const int j = tj * kTile + lj;
-          if (j >= size_y()) break;
-          for (int kk = 0; kk < t->size_z; ++kk) {
-            const std::size_t n = t->index(li, lj, kk);
-            if (t->amount[n] == 0.f) continue;
-            f(i, j, kk, t->get(n));
-          }
-        }
+void Canvas::for_each_pigment_in_tile(std::size_t slot, F&& f) const {
+  const Tile* t = tiles_[slot].get();
+  if (!t) return;
+  const int ti = static_cast<int>(slot % static_cast<std::size_t>(tiles_x_));
+  const int tj = static_cast<int>(slot / static_cast<std::size_t>(tiles_x_));
+  for (int li = 0; li < kTile; ++li) {
+    const int i = ti * kTile + li;
+    if (i >= size_x()) break;
+    for (int lj = 0; lj < kTile; ++lj) {
+      const int j = tj * kTile + lj;
+      if (j >= size_y()) break;
+      for (int kk = 0; kk < t->size_z; ++kk) {
+        const std::size_t n = t->index(li, lj, kk);
+        if (t->amount[n] == 0.f) continue;
+        f(i, j, kk, t->get(n));
       }
     }
+  }
+}
+
+template <class F>
+void Canvas::for_each_pigment(F&& f) const {
+  for (std::size_t slot = 0; slot < tiles_.size(); ++slot) for_each_pigment_in_tile(slot, f);
 }
 
 }  // namespace pencilvox

@@ -5,12 +5,13 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 
 #include "core/error.h"
@@ -117,46 +118,83 @@ struct PigmentGrids {
 /// solver also needs the lead's medium (solubility and binder) to continue.
 enum class PigmentUse { Render, Solver };
 
-/// The pigment grids, built side by side (each walk of the tiles is
-/// independent); `visit` also sees every voxel, for the density grid.
+/// The leaves one canvas tile fills in one grid. A tile's kTile x kTile
+/// columns are whole leaves (8 x 8 x 8), so different tiles fill different
+/// leaves and can be built concurrently, without the trees.
+template <class GridT>
+class TileLeaves {
+ public:
+  using Leaf = typename GridT::TreeType::LeafNodeType;
+  using Value = typename GridT::ValueType;
+  static_assert(Canvas::kTile % Leaf::DIM == 0, "pigment tiles must be made of whole leaves");
+
+  TileLeaves(int i0, int j0, int size_z)
+      : i0_(i0), j0_(j0), layers_((size_z + int(Leaf::DIM) - 1) / int(Leaf::DIM)),
+        leaves_(std::size_t(kPerEdge) * kPerEdge * std::size_t(layers_)) {}
+  void set(int i, int j, int k, const Value& v) {
+    const int slot = (((i - i0_) / int(Leaf::DIM)) * kPerEdge + (j - j0_) / int(Leaf::DIM)) * layers_ +
+                     k / int(Leaf::DIM);
+    auto& leaf = leaves_[static_cast<std::size_t>(slot)];
+    if (!leaf) leaf = std::make_unique<Leaf>(Coord(i, j, k), openvdb::zeroVal<Value>(), false);
+    leaf->setValueOn(Coord(i, j, k), v);
+  }
+  /// Hands the leaves to the grid's tree (which owns them from then on).
+  void add_to(GridT& grid) {
+    for (auto& leaf : leaves_)
+      if (leaf) grid.tree().addLeaf(leaf.release());
+  }
+
+ private:
+  static constexpr int kPerEdge = Canvas::kTile / int(Leaf::DIM);
+  int i0_, j0_, layers_;
+  std::vector<std::unique_ptr<Leaf>> leaves_;
+};
+
+/// The pigment grids. Each tile's leaves of every grid are filled in one
+/// walk, tiles in parallel, then added to the trees in tile order (the same
+/// trees whatever the thread count). `visit` also sees every voxel, for the
+/// density grid: it is called concurrently for voxels of different tiles.
 template <class F>
 PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr& xform, PigmentUse use, F&& visit) {
   PigmentGrids g{new_grid<FloatGrid>(kPigment, xform), new_grid<Vec3SGrid>(kPigmentK, xform),
                  new_grid<Vec3SGrid>(kPigmentS, xform), nullptr, nullptr};
-  if (use == PigmentUse::Solver) {
+  const bool medium = use == PigmentUse::Solver;
+  if (medium) {
     g.soluble = new_grid<FloatGrid>(kPigmentSoluble, xform);
     g.binder = new_grid<FloatGrid>(kPigmentBinder, xform);
   }
-  tbb::parallel_invoke(
-      [&] {
-        auto a = g.amount->getAccessor();
-        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
-          a.setValue(Coord(i, j, k), v.amount);
-          visit(i, j, k, v);
-        });
-      },
-      [&] {
-        auto ak = g.k->getAccessor();
-        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
-          ak.setValue(Coord(i, j, k), openvdb::Vec3s(v.k.r, v.k.g, v.k.b));
-        });
-      },
-      [&] {
-        auto as = g.s->getAccessor();
-        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
-          as.setValue(Coord(i, j, k), openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
-        });
-      },
-      [&] {
-        if (!g.soluble) return;
+  struct Leaves {
+    TileLeaves<FloatGrid> amount;
+    TileLeaves<Vec3SGrid> k, s;
+    TileLeaves<FloatGrid> soluble, binder;
+  };
+  const std::vector<std::size_t> slots = c.pigment_tile_slots();
+  const int tiles_x = (c.size_x() + Canvas::kTile - 1) / Canvas::kTile;
+  std::vector<std::unique_ptr<Leaves>> tiles(slots.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t n = r.begin(); n < r.end(); ++n) {
+      const int i0 = static_cast<int>(slots[n] % std::size_t(tiles_x)) * Canvas::kTile;
+      const int j0 = static_cast<int>(slots[n] / std::size_t(tiles_x)) * Canvas::kTile;
+      const int nz = c.size_z();
+      auto t = std::make_unique<Leaves>(Leaves{{i0, j0, nz}, {i0, j0, nz}, {i0, j0, nz}, {i0, j0, nz}, {i0, j0, nz}});
+      c.for_each_pigment_in_tile(slots[n], [&](int i, int j, int k, const PigmentVoxel& v) {
+        t->amount.set(i, j, k, v.amount);
+        t->k.set(i, j, k, openvdb::Vec3s(v.k.r, v.k.g, v.k.b));
+        t->s.set(i, j, k, openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
         // The lead's medium, for watering; zero where a dry pencil drew.
-        auto aw = g.soluble->getAccessor();
-        auto ab = g.binder->getAccessor();
-        c.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
-          if (v.soluble != 0.f) aw.setValue(Coord(i, j, k), v.soluble);
-          if (v.binder != 0.f) ab.setValue(Coord(i, j, k), v.binder);
-        });
+        if (medium && v.soluble != 0.f) t->soluble.set(i, j, k, v.soluble);
+        if (medium && v.binder != 0.f) t->binder.set(i, j, k, v.binder);
+        visit(i, j, k, v);
       });
+      tiles[n] = std::move(t);
+    }
+  });
+  for (auto& t : tiles) {
+    t->amount.add_to(*g.amount);
+    t->k.add_to(*g.k);
+    t->s.add_to(*g.s);
+    if (medium) t->soluble.add_to(*g.soluble), t->binder.add_to(*g.binder);
+  }
   return g;
 }
 
@@ -191,15 +229,16 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
                       for (std::size_t n = r.begin(); n < r.end(); ++n)
                         occupancy[n] = c.pulp_data()[n] + c.talc_data()[n];
                     });
-  std::vector<std::pair<Coord, float>> pigment_above_paper;
+  tbb::enumerable_thread_specific<std::vector<std::pair<Coord, float>>> pigment_above_paper;
   const PigmentGrids pigment = pigment_grids(c, xform, PigmentUse::Solver, [&](int i, int j, int k, const PigmentVoxel& v) {
     if (k < c.paper_depth()) occupancy[c.paper_index(i, j, k)] += v.amount;
-    else pigment_above_paper.emplace_back(Coord(i, j, k), v.amount);
+    else pigment_above_paper.local().emplace_back(Coord(i, j, k), v.amount);
   });
   auto density = paper_grid(kDensity, c, occupancy.data(), xform);
   {
     auto a = density->getAccessor();
-    for (const auto& [ijk, amount] : pigment_above_paper) a.setValue(ijk, amount);
+    for (const auto& voxels : pigment_above_paper)
+      for (const auto& [ijk, amount] : voxels) a.setValue(ijk, amount);
   }
   grids.push_back(pigment.amount);
   grids.push_back(density);
