@@ -197,13 +197,21 @@ class PencilvoxBakeState(bpy.types.PropertyGroup):
     stroke_count: bpy.props.IntProperty(name="Strokes", default=0, options={'SKIP_SAVE'})
 
 
+def _paper_look_changed(self, context):
+    # Each look has its own density (washi is half as dense as the white and
+    # brown papers): picking a look starts from that, the artist tunes it after.
+    self.paper_density = transfer.paper_look(self.paper).solid_density
+
+
 class PencilvoxSettings(bpy.types.PropertyGroup):
     paper: bpy.props.EnumProperty(name="Paper", items=PAPER_ITEMS, default=transfer.DEFAULT_PAPER,
-                                  description="Paper color of newly imported canvases and the preview")
+                                  update=_paper_look_changed,
+                                  description="Paper color of newly imported canvases and the preview "
+                                              "(sets the paper density to the look's own)")
     paper_density: bpy.props.FloatProperty(
         name="Paper density", min=0.0, soft_max=50.0, default=transfer.SOLID_DENSITY,
         description="Scattering optical depth of one solid paper voxel "
-                    "(Solid Density of the Pencilvox Paper node group)")
+                    "(Solid Density of the Pencilvox Paper node group; set from the paper look)")
     pigment_strength: bpy.props.FloatProperty(
         name="Pigment strength", min=0.0, soft_max=10.0, default=1.0,
         description="Multiplier on the Kubelka-Munk K and S of the pigment")

@@ -45,6 +45,7 @@ import _pencilvox  # noqa: E402
 import pencilvox  # noqa: E402
 
 RESULTS = {"checks": [], "screenshots": []}
+LONG_BAKE = 20000   # strokes of the long bake that Esc cancels (section 4)
 T0 = time.monotonic()
 
 
@@ -230,15 +231,18 @@ def steps():
 
     pig_path = os.path.join(bake.cache_dir(scene), bake_job.PIGMENT_FILE)
 
-    # -- 4. a long bake: the artist adds 4000 strokes (hidden in the viewport,
+    # -- 4. a long bake: the artist adds many strokes (hidden in the viewport,
     # which software GL would draw slowly), bakes, watches the progress, and
-    # presses Esc: the previous result stays.
+    # presses Esc: the previous result stays. Under xvfb the Esc takes ~1.5 s
+    # to reach the modal operator, and 4000 strokes once baked in 2.0 s, before
+    # it: LONG_BAKE strokes take ~10 s here, so a machine several times faster
+    # still cancels in time.
     mtime = os.path.getmtime(canvas_path)
     pig_mtime = os.path.getmtime(pig_path)
     baked_before = s.bake.baked_operations
     doc_before = s.bake.baked_document
     ob.hide_viewport = True
-    add(10, 4000, pencil="Red")
+    add(10, LONG_BAKE, pencil="Red")
     yield 0.3
     def long_bake():
         with override():
@@ -282,7 +286,7 @@ def steps():
     while s.bake.is_baking and time.monotonic() - t < 180:
         yield 0.1
     log("second long bake:", s.bake.status)
-    # The artist undoes the 4000 strokes: the drawing is the baked one again.
+    # The artist undoes the long bake's strokes: the drawing is the baked one again.
     frame = layer.active_frame
     while len(frame.strokes) > n_after + 6:
         frame.strokes.remove(frame.strokes[-1])

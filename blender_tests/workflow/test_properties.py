@@ -49,6 +49,16 @@ def test_paper_overrides_and_pencils_reach_the_document(addon, pv):
     pv.validate_document(json.dumps(doc))
 
 
+def test_a_paper_look_brings_its_own_density(addon):
+    from pencilvox.core import transfer
+    s = bpy.context.scene.pencilvox
+    s.paper = "washi"                      # washi is a thinner, looser sheet
+    assert s.paper_density == transfer.paper_look("washi").solid_density == 16.0
+    s.paper_density = 20.0                 # the artist's own value stays until the next look
+    s.paper = "brown"
+    assert s.paper_density == transfer.paper_look("brown").solid_density
+
+
 def test_palette_add_remove_and_materials_follow(addon):
     scene = bpy.context.scene
     s = scene.pencilvox
