@@ -70,4 +70,18 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
   else()
     message(WARNING "blender not found: blender_tests are not registered (run scripts/setup-debian.sh)")
   endif()
+  # The same Blender tests in each Blender that PyPI ships as a Python module
+  # (scripts/blenders/bpy-X.txt, installed into .venvs/bpy-X by
+  # scripts/setup-blenders.sh), in background mode: blender_tests_bpy-4.5 ...
+  # A missing environment skips (77) with the reason (scripts/run-in-bpy.sh).
+  file(GLOB PENCILVOX_BPY_REQUIREMENTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/blenders/bpy-*.txt)
+  foreach(requirements ${PENCILVOX_BPY_REQUIREMENTS})
+    get_filename_component(bpy_env ${requirements} NAME)
+    string(REGEX REPLACE "\\.txt$" "" bpy_env ${bpy_env})
+    add_test(NAME blender_tests_${bpy_env}
+      COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-in-bpy.sh ${bpy_env}
+              ${PROJECT_SOURCE_DIR}/blender_tests/run.py --
+              --cli $<TARGET_FILE:pencilvox> --module-dir $<TARGET_FILE_DIR:_pencilvox>)
+    set_tests_properties(blender_tests_${bpy_env} PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+  endforeach()
 endif()

@@ -145,6 +145,23 @@ def blender_binary():
     return bpy.app.binary_path
 
 
+def python_in_blender_command():
+    """The command that runs a Python script in a Blender like this one, in the
+    background with factory settings: ``command + [script, "--", args...]``.
+    Blender's binary: ``blender -b --factory-startup ... --python``; the bpy
+    module (PyPI's bpy has no binary, bpy.app.binary_path is ""): this
+    interpreter, which imports the same bpy."""
+    if bpy.app.binary_path:
+        return [bpy.app.binary_path, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1",
+                "--python"]
+    return [sys.executable]
+
+
+@pytest.fixture(scope="session")
+def python_in_blender():
+    return python_in_blender_command()
+
+
 @pytest.fixture(scope="session")
 def module_dir(request):
     return request.config.getoption("--pencilvox-module-dir")

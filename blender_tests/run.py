@@ -21,7 +21,12 @@ REPO = os.path.dirname(HERE)
 
 
 def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    # blender -b --python run.py -- ARGS, or PYTHON run.py ARGS where PYTHON has
+    # the bpy module (scripts/setup-blenders.sh).
+    if "--" in sys.argv:
+        argv = sys.argv[sys.argv.index("--") + 1:]
+    else:
+        argv = sys.argv[1:] if sys.argv and sys.argv[0].endswith(".py") else []
     ap = argparse.ArgumentParser(prog="blender_tests/run.py")
     ap.add_argument("--cli", default=None, help="path to the pencilvox CLI")
     ap.add_argument("--module-dir", default=None, help="folder with _pencilvox*.so")

@@ -161,9 +161,19 @@ def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3
     return grids, metadata
 
 
+def openvdb_module():
+    """OpenVDB's Python module: ``pyopenvdb`` (Debian's, in Blender 3.4) or
+    ``openvdb`` (the name Blender 4+ ships it under, in PyPI's bpy too)."""
+    try:
+        import pyopenvdb as vdb
+    except ImportError:
+        import openvdb as vdb
+    return vdb
+
+
 def write_canvas(path, **kwargs):
     """Write a stand-in canvas to ``path`` (via a temporary name + rename)."""
-    import pyopenvdb as vdb
+    vdb = openvdb_module()
 
     arrays, metadata = make_canvas(**kwargs)
     vs_m = metadata["pencilvox_voxel_size_mm"] / 1000.0

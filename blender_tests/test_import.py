@@ -11,7 +11,7 @@ ALL_GRIDS = {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
 
 
 def _read_meta(path):
-    import pyopenvdb
+    pyopenvdb = standin_canvas.openvdb_module()
     return pyopenvdb.readMetadata(path)
 
 
@@ -108,7 +108,7 @@ def test_import_errors_are_reported(addon, tmp_path):
         volumes.import_canvas(str(tmp_path / "missing.vdb"))
 
     # A valid OpenVDB file that is not a canvas (no pulp / talc).
-    import pyopenvdb
+    pyopenvdb = standin_canvas.openvdb_module()
     g = pyopenvdb.FloatGrid()
     g.name = "smoke"
     g.fill((0, 0, 0), (3, 3, 3), 1.0)

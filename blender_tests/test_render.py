@@ -72,7 +72,7 @@ def _scan(path, vdb, preset="scan", res=RES, samples=SAMPLES, render=True):
 
 def _uniform_slab(path, size, depth, occupancy=0.55):
     """A slab of constant occupancy with the canvas's size (control for the noise)."""
-    import pyopenvdb
+    pyopenvdb = standin_canvas.openvdb_module()
     arrays, meta = standin_canvas.make_canvas(size=size, depth=depth, seed=1, pigment=False)
     vs = meta["pencilvox_voxel_size_mm"] / 1000.0
     xform = pyopenvdb.createLinearTransform(voxelSize=vs)

@@ -10,11 +10,10 @@ import pytest
 from conftest import HERE
 
 
-def test_workflow_suite(request, module_dir, blender_binary):
+def test_workflow_suite(request, module_dir, python_in_blender):
     if not module_dir:
         pytest.skip("no --module-dir: the workflow tests need the solver module")
-    cmd = [blender_binary, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1",
-           "--python", os.path.join(HERE, "workflow", "run.py"), "--", "--module-dir", module_dir]
+    cmd = python_in_blender + [os.path.join(HERE, "workflow", "run.py"), "--", "--module-dir", module_dir]
     cli = request.config.getoption("--pencilvox-cli")
     if cli:
         cmd += ["--cli", cli]

@@ -5,6 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-debian.sh
+bash scripts/setup-blenders.sh
 bash scripts/build.sh
 bash examples/paper/render.sh
 echo "Rendered examples/paper/paper.png"

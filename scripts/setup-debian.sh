@@ -16,4 +16,4 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   python3-openvdb python3-numpy python3-pytest python3-scipy python3-matplotlib \
   nlohmann-json3-dev libcli11-dev libfmt-dev \
   libgtest-dev libgmock-dev googletest libbenchmark-dev \
-  blender xvfb xauth zip
+  blender xvfb xauth zip python3-venv

@@ -2,9 +2,9 @@
 """The Grease Pencil drawing: creating it, its palette materials, reading its
 strokes (bpy side of core/gp_strokes.py) and the drawing-order log.
 
-The drawing is a GPv2 object aligned with the sheet: at the sheet's origin,
-just above the paper, scaled (with its pixel factor) so that line width 1 is
-one voxel; one layer per tool (Pencil, Water, Eraser), a locked "Sheet"
+The drawing is a Grease Pencil object (v2 or v3, through gpencil/) aligned
+with the sheet: at the sheet's origin, just above the paper, scaled (with
+its pixel factor in v2) so that line width 1 is one voxel; one layer per tool (Pencil, Water, Eraser), a locked "Sheet"
 layer with the sheet's outline and, after an import, a locked "Imported"
 layer showing the imported document's strokes.  Each palette pencil has a
 Grease Pencil material "PV <name>" carrying ``pencilvox_pencil``: a stroke's
@@ -19,6 +19,8 @@ from mathutils import Matrix
 
 from .core import drawing_doc as dd
 from .core import gp_strokes as gs
+from .gpencil import NewStroke
+from .gpencil import api as gp
 
 DRAWING_NAME = "Pencilvox Drawing"
 MATERIAL_PREFIX = "PV "
@@ -42,7 +44,7 @@ def voxel_size_m(scene):
 
 
 def is_drawing(ob):
-    return ob is not None and ob.type == 'GPENCIL' and bool(ob.get("pencilvox_drawing"))
+    return ob is not None and ob.type == gp.OBJECT_TYPE and bool(ob.get("pencilvox_drawing"))
 
 
 def find_drawing(scene):
@@ -127,9 +129,9 @@ def select_active_pencil(scene):
         return
     mat = pencil_material(s.pencils[s.active_pencil])
     ob.active_material_index = _slot_index(ob, mat)
-    layer = ob.data.layers.get(gs.LAYER_NAMES["pencil"])
+    layer = gp.get_layer(ob.data, gs.LAYER_NAMES["pencil"])
     if layer is not None:
-        ob.data.layers.active = layer
+        gp.set_active_layer(ob.data, layer)
 
 
 def pencil_of_material(mat, palette):
@@ -154,27 +156,19 @@ def _linear_to_srgb(c):
 
 # -- creating the drawing -------------------------------------------------------
 
-def _frame(layer, number=None):
-    if layer.frames:
-        return layer.active_frame or layer.frames[0]
-    return layer.frames.new(number if number is not None else bpy.context.scene.frame_current)
+def _layer(gpd, name):
+    return gp.get_layer(gpd, name) or gp.new_layer(gpd, name)
 
 
 def _outline(gpd, scene, ob):
     s = scene.pencilvox.sheet
-    layer = gpd.layers.get(gs.SHEET_LAYER) or gpd.layers.new(gs.SHEET_LAYER, set_active=False)
-    frame = _frame(layer)
-    frame.clear()
+    layer = _layer(gpd, gs.SHEET_LAYER)
     vs = voxel_size_m(scene)
     corners = [(0, 0), (s.size_x, 0), (s.size_x, s.size_y), (0, s.size_y), (0, 0)]
-    local = gs.voxels_to_local(corners, sheet_matrix(scene), gs.inverse(matrix_tuple(ob.matrix_world)),
+    local = gs.voxels_to_local(corners, sheet_matrix(scene), gs.inverse(matrix_tuple(gp.layer_matrix(ob, layer))),
                                vs, (s.depth + 1) * vs)
-    st = frame.strokes.new()
-    st.points.add(len(local))
-    st.points.foreach_set("co", [c for p in local for c in p])
-    st.points.foreach_set("pressure", [1.0] * len(local))
-    st.line_width = 1
-    st.material_index = _slot_index(ob, _gp_material(SHEET_MATERIAL, (0.35, 0.35, 0.35, 1.0)))
+    mat = _slot_index(ob, _gp_material(SHEET_MATERIAL, (0.35, 0.35, 0.35, 1.0)))
+    gp.write_strokes(ob, layer, [NewStroke(local, [1.0] * len(local), vs, mat)], clear=True)
     layer.lock = True
     layer.opacity = 0.6
 
@@ -188,13 +182,12 @@ def create_drawing(context):
     vs = voxel_size_m(scene)
     scale, pixel_factor = gs.drawing_scale(vs)
     if ob is None:
-        gpd = bpy.data.grease_pencils.new(DRAWING_NAME)
+        gpd = gp.new_data(DRAWING_NAME)
         ob = bpy.data.objects.new(DRAWING_NAME, gpd)
         ob["pencilvox_drawing"] = True
         scene.collection.objects.link(ob)
     gpd = ob.data
-    gpd.stroke_thickness_space = 'WORLDSPACE'
-    gpd.pixel_factor = pixel_factor
+    gp.setup_data(gpd, pixel_factor)
     # At the sheet's origin, a voxel above the paper: strokes show on top.
     sm = sheet_matrix(scene)
     top = gs.transform(sm, (0.0, 0.0, (s.sheet.depth + 1) * vs))
@@ -204,11 +197,11 @@ def create_drawing(context):
     _outline(gpd, scene, ob)
     for tool in gs.TOOLS:
         name = gs.LAYER_NAMES[tool]
-        new = gpd.layers.get(name) is None
-        layer = gpd.layers.get(name) or gpd.layers.new(name, set_active=False)
+        new = gp.get_layer(gpd, name) is None
+        layer = _layer(gpd, name)
         if new:
             layer.opacity = 0.5      # the baked sheet shows through the strokes
-        _frame(layer)
+        gp.ensure_frame(layer, scene.frame_current)
         if tool in TOOL_MATERIALS:
             _slot_index(ob, _gp_material(*TOOL_MATERIALS[tool]))
     sync_palette_materials(scene)
@@ -221,48 +214,33 @@ def create_drawing(context):
 
 # -- reading strokes ---------------------------------------------------------
 
-def _layer_frame(layer):
-    if not layer.frames:
-        return None
-    return layer.active_frame or layer.frames[0]
-
-
 def stroke_counts(ob):
     counts = {}
     for tool in gs.TOOLS:
-        layer = ob.data.layers.get(gs.LAYER_NAMES[tool])
-        frame = _layer_frame(layer) if layer is not None else None
-        counts[tool] = len(frame.strokes) if frame is not None else 0
+        layer = gp.get_layer(ob.data, gs.LAYER_NAMES[tool])
+        counts[tool] = gp.stroke_count(layer) if layer is not None else 0
     return counts
 
 
 def read_strokes(ob, palette):
     """({tool: [StrokeIn]}, {pencil name: document pencil} of foreign materials)."""
-    gpd = ob.data
     layers, foreign = {}, {}
     for tool in gs.TOOLS:
         out = layers[tool] = []
-        layer = gpd.layers.get(gs.LAYER_NAMES[tool])
-        frame = _layer_frame(layer) if layer is not None else None
-        if frame is None:
+        layer = gp.get_layer(ob.data, gs.LAYER_NAMES[tool])
+        if layer is None:
             continue
-        m = matrix_tuple(ob.matrix_world @ layer.matrix_layer)
-        for st in frame.strokes:
-            n = len(st.points)
-            co = np.empty(3 * n, np.float32)
-            pr = np.empty(n, np.float32)
-            if n:
-                st.points.foreach_get("co", co)
-                st.points.foreach_get("pressure", pr)
+        m = matrix_tuple(gp.layer_matrix(ob, layer))
+        for st in gp.read_strokes(ob, layer):
             pencil = None
             if tool == "pencil":
                 mat = ob.material_slots[st.material_index].material \
-                    if st.material_index < len(ob.material_slots) else None
+                    if 0 <= st.material_index < len(ob.material_slots) else None
                 pencil, definition = pencil_of_material(mat, palette)
                 if definition is not None:
                     foreign[pencil] = definition
-            out.append(gs.StrokeIn(tool, co.reshape(-1, 3).tolist(), pr.tolist(), st.line_width,
-                                   layer.line_change, gpd.pixel_factor, m, pencil))
+            out.append(gs.StrokeIn(tool, st.co, st.pressure, st.line_width, st.line_change,
+                                   st.pixel_factor, m, pencil))
     return layers, foreign
 
 
@@ -281,8 +259,8 @@ def on_depsgraph_update(scene, depsgraph=None):
     try:
         for upd in (depsgraph.updates if depsgraph is not None else ()):
             idb = upd.id
-            if isinstance(idb, bpy.types.GreasePencil) or (isinstance(idb, bpy.types.Object)
-                                                           and idb.type == 'GPENCIL'):
+            if gp.is_data(idb) or (isinstance(idb, bpy.types.Object)
+                                   and idb.type == gp.OBJECT_TYPE):
                 break
         else:
             return
@@ -334,45 +312,44 @@ def build_document(scene):
 
 # -- imported documents: shown on a locked layer ---------------------------------
 
+def _operation_material(op, doc):
+    """The material an imported operation is shown with: its pencil's (made
+    from the document's definition when the palette has none) or its tool's."""
+    if op.get("tool") != "pencil":
+        return _gp_material(*TOOL_MATERIALS[op["tool"]]) if op.get("tool") in TOOL_MATERIALS else None
+    name = op.get("pencil")
+    mat = bpy.data.materials.get(MATERIAL_PREFIX + name) if name else None
+    if mat is not None or not name:
+        return mat
+    col = (0.3, 0.3, 0.3, 1.0)
+    definition = doc.get("pencils", {}).get(name, {})
+    if "color" in definition:
+        col = tuple(_srgb_to_linear(c) for c in dd.hex_srgb(definition["color"])) + (1.0,)
+    elif "pigment" in definition:
+        col = tuple(_srgb_to_linear(c) for c in dd.pigment_display_srgb(definition["pigment"])) + (1.0,)
+    elif "k" in definition and "s" in definition:
+        col = tuple(_srgb_to_linear(c) for c in dd.pigment_display_srgb(
+            (definition["k"], definition["s"]))) + (1.0,)
+    return _gp_material(MATERIAL_PREFIX + name, col, name)
+
+
 def show_imported(context, doc):
     """Draw the operations of ``doc`` on the drawing's locked "Imported" layer."""
     scene = context.scene
     ob = create_drawing(context)
-    gpd = ob.data
-    layer = gpd.layers.get(gs.IMPORTED_LAYER) or gpd.layers.new(gs.IMPORTED_LAYER, set_active=False)
-    frame = _frame(layer)
-    frame.clear()
+    layer = _layer(ob.data, gs.IMPORTED_LAYER)
     vs = voxel_size_m(scene)
-    inv = gs.inverse(matrix_tuple(ob.matrix_world @ layer.matrix_layer))
-    px = gpd.pixel_factor * gs.xy_scale(matrix_tuple(ob.matrix_world)) / 1000.0
+    inv = gs.inverse(matrix_tuple(gp.layer_matrix(ob, layer)))
+    strokes = []
     for op in doc.get("operations", []):
         pts, prs, width = gs.operation_polyline(op)
         if not pts:
             continue
-        if op.get("tool") == "pencil":
-            name = op.get("pencil")
-            mat = bpy.data.materials.get(MATERIAL_PREFIX + name) if name else None
-            if mat is None:
-                col = (0.3, 0.3, 0.3, 1.0)
-                definition = doc.get("pencils", {}).get(name, {})
-                if "color" in definition:
-                    col = tuple(_srgb_to_linear(c) for c in dd.hex_srgb(definition["color"])) + (1.0,)
-                elif "pigment" in definition:
-                    col = tuple(_srgb_to_linear(c) for c in dd.pigment_display_srgb(definition["pigment"])) + (1.0,)
-                elif "k" in definition and "s" in definition:
-                    col = tuple(_srgb_to_linear(c) for c in dd.pigment_display_srgb(
-                        (definition["k"], definition["s"]))) + (1.0,)
-                mat = _gp_material(MATERIAL_PREFIX + name, col, name)
-        else:
-            mat = _gp_material(*TOOL_MATERIALS[op["tool"]]) if op.get("tool") in TOOL_MATERIALS else None
+        mat = _operation_material(op, doc)
         local = gs.voxels_to_local(pts, sheet_matrix(scene), inv, vs, (scene.pencilvox.sheet.depth + 1) * vs)
-        st = frame.strokes.new()
-        st.points.add(len(local))
-        st.points.foreach_set("co", [c for p in local for c in p])
-        st.points.foreach_set("pressure", [float(p) for p in prs])
-        st.line_width = max(1, int(round(width * vs / px))) if px > 0 else 1
-        if mat is not None:
-            st.material_index = _slot_index(ob, mat)
+        strokes.append(NewStroke(local, [float(p) for p in prs], width * vs,
+                                 _slot_index(ob, mat) if mat is not None else 0))
+    gp.write_strokes(ob, layer, strokes, clear=True)
     layer.lock = True
     layer.opacity = 0.8
     return ob

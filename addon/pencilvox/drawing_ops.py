@@ -10,6 +10,7 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 from . import drawing, native
 from .core import drawing_doc as dd
 from .core import gp_strokes as gs
+from .gpencil import api as gp
 
 
 def _view3d(context):
@@ -67,7 +68,7 @@ class PENCILVOX_OT_new_drawing(bpy.types.Operator):
     def invoke(self, context, event):
         result = self.execute(context)
         frame_sheet(context)
-        bpy.ops.object.mode_set(mode='PAINT_GPENCIL')
+        bpy.ops.object.mode_set(mode=gp.PAINT_MODE)
         use_tool(context, "pencil")
         return result
 
@@ -77,10 +78,10 @@ def use_tool(context, tool):
     ob = drawing.find_drawing(scene)
     if ob is None:
         return None
-    layer = ob.data.layers.get(gs.LAYER_NAMES[tool])
+    layer = gp.get_layer(ob.data, gs.LAYER_NAMES[tool])
     if layer is None:
         return None
-    ob.data.layers.active = layer
+    gp.set_active_layer(ob.data, layer)
     if tool == "pencil":
         drawing.select_active_pencil(scene)
     else:
@@ -248,9 +249,9 @@ class PENCILVOX_OT_clear_imported(bpy.types.Operator):
         n = len(json.loads(s.bake.base_document).get("operations", []))
         s.bake.base_document = ""
         ob = drawing.find_drawing(context.scene)
-        layer = ob.data.layers.get(gs.IMPORTED_LAYER) if ob is not None else None
+        layer = gp.get_layer(ob.data, gs.IMPORTED_LAYER) if ob is not None else None
         if layer is not None:
-            ob.data.layers.remove(layer)
+            gp.remove_layer(ob.data, layer)
         self.report({'INFO'}, "Cleared %d imported operations" % n)
         return {'FINISHED'}
 

@@ -12,6 +12,7 @@ import bpy
 
 from . import bake, drawing
 from .core import gp_strokes as gs
+from .gpencil import api as gp
 
 
 def _wrapped(col, text, context):
@@ -51,7 +52,8 @@ class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
             col.operator("pencilvox.new_drawing", text="Draw on the Sheet", icon='GREASEPENCIL')
             layout.label(text="Set the paper and pencils below, then draw.", icon='INFO')
         else:
-            active = ob.data.layers.active.info if ob.data.layers.active else ""
+            layer = gp.active_layer(ob.data)
+            active = gp.layer_name(layer) if layer is not None else ""
             row = layout.row(align=True)
             for tool, icon in (("pencil", 'GREASEPENCIL'), ("water", 'MOD_FLUIDSIM'),
                                ("eraser", 'BRUSH_DATA')):

@@ -72,29 +72,68 @@ def sheet(addon, tmp_path):
     return scene
 
 
-def add_stroke(scene, tool, points, pressures=None, line_width=6, material=None):
-    """A Grease Pencil stroke on the drawing's tool layer, at sheet voxel coordinates."""
+GPV3 = bpy.app.version >= (4, 3, 0)      # Grease Pencil v3 (layers/frames/drawings)
+
+
+def _world(scene, x, y):
+    from pencilvox import drawing
+    vs = scene.pencilvox.sheet.voxel_size_mm / 1000.0
+    return Matrix(drawing.sheet_matrix(scene)) @ Vector((x * vs, y * vs, 7 * vs))
+
+
+def add_stroke(scene, tool, points, pressures=None, line_width=6, material=None, radii=None):
+    """A Grease Pencil stroke on the drawing's tool layer, at sheet voxel
+    coordinates, written through this Blender's own Grease Pencil API (not the
+    add-on's adapter).  ``line_width``: the width in voxels (v2: line width,
+    which the drawing's scale makes one voxel per unit; v3: each point's
+    radius is half of it, or ``radii`` (voxels) per point); pressure: v2's
+    point pressure, v3's point opacity."""
     from pencilvox import drawing
     from pencilvox.core import gp_strokes as gs
     ob = drawing.find_drawing(scene)
     layer = ob.data.layers[gs.LAYER_NAMES[tool]]
-    frame = layer.active_frame or layer.frames[0]
-    st = frame.strokes.new()
-    st.points.add(len(points))
-    vs = scene.pencilvox.sheet.voxel_size_mm / 1000.0
-    sheet_m = Matrix(drawing.sheet_matrix(scene))
-    inv = (ob.matrix_world @ layer.matrix_layer).inverted()
-    for i, (x, y) in enumerate(points):
-        st.points[i].co = inv @ (sheet_m @ Vector((x * vs, y * vs, 7 * vs)))
-        st.points[i].pressure = 0.5 if pressures is None else pressures[i]
-    st.line_width = line_width
+    pressures = [0.5] * len(points) if pressures is None else pressures
     if material is not None:
-        st.material_index = [m for m in ob.data.materials].index(material)
-    elif tool == "pencil":
-        st.material_index = ob.active_material_index
+        mat_index = [m for m in ob.data.materials].index(material)
+    else:
+        mat_index = ob.active_material_index if tool == "pencil" else 0
+    if GPV3:
+        vs = scene.pencilvox.sheet.voxel_size_mm / 1000.0
+        m = ob.matrix_world @ layer.matrix_local
+        inv, scale = m.inverted(), m.to_scale()[0]
+        d = (layer.current_frame() or layer.frames[0]).drawing
+        d.add_strokes([len(points)])
+        st = d.strokes[len(d.strokes) - 1]
+        for i, (x, y) in enumerate(points):
+            pt = st.points[i]
+            pt.position = inv @ _world(scene, x, y)
+            r = radii[i] if radii is not None else line_width / 2.0
+            pt.radius = r * vs / scale
+            pt.opacity = pressures[i]
+        st.material_index = mat_index
+    else:
+        frame = layer.active_frame or layer.frames[0]
+        st = frame.strokes.new()
+        st.points.add(len(points))
+        inv = (ob.matrix_world @ layer.matrix_layer).inverted()
+        for i, (x, y) in enumerate(points):
+            st.points[i].co = inv @ _world(scene, x, y)
+            st.points[i].pressure = pressures[i]
+        st.line_width = line_width
+        st.material_index = mat_index
     ob.data.update_tag()
     bpy.context.view_layer.update()
     return st
+
+
+def layer_names(ob):
+    return [(l.name if GPV3 else l.info) for l in ob.data.layers]
+
+
+def layer_stroke_count(layer):
+    if GPV3:
+        return sum(len(f.drawing.strokes) for f in layer.frames)
+    return sum(len(f.strokes) for f in layer.frames)
 
 
 def red_material():

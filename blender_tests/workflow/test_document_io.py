@@ -7,7 +7,7 @@ import subprocess
 import bpy
 import pytest
 
-from conftest import add_stroke
+from conftest import add_stroke, layer_stroke_count
 
 
 def red_material():
@@ -52,7 +52,7 @@ def test_import_then_export_is_the_same_document(addon, tmp_path):
     # The imported strokes show on a locked layer of the drawing.
     from pencilvox import drawing
     layer = drawing.find_drawing(bpy.context.scene).data.layers["Imported"]
-    assert layer.lock and len(layer.frames[0].strokes) == 4
+    assert layer.lock and layer_stroke_count(layer) == 4
     out, _ = _export(tmp_path)
     assert out == DOC
     # Clearing the import leaves the paper and palette, not the operations.

@@ -4,7 +4,7 @@ import bpy
 import pytest
 from mathutils import Matrix
 
-from conftest import add_stroke, blue_material, red_material
+from conftest import GPV3, add_stroke, blue_material, layer_names, red_material
 
 
 def _ops(scene):
@@ -16,11 +16,18 @@ def _ops(scene):
 def test_drawing_layout(sheet):
     from pencilvox import drawing
     ob = drawing.find_drawing(sheet)
-    assert [l.info for l in ob.data.layers] == ["Sheet", "Pencil", "Water", "Eraser"]
+    assert layer_names(ob) == ["Sheet", "Pencil", "Water", "Eraser"]
     assert ob.data.layers["Sheet"].lock
     vs = 2e-5
-    # line width 1 draws one voxel wide: pixel_factor / 1000 * object scale = voxel size
-    assert ob.data.pixel_factor / 1000.0 * ob.matrix_world.to_scale()[0] == pytest.approx(vs, rel=1e-5)
+    scale = ob.matrix_world.to_scale()[0]
+    if GPV3:
+        # the outline is one voxel wide: radius (object units) * scale = half a voxel
+        outline = ob.data.layers["Sheet"].frames[0].drawing.strokes[0]
+        assert outline.points[0].radius * scale == pytest.approx(vs / 2, rel=1e-5)
+        assert len(outline.points) == 5
+    else:
+        # line width 1 draws one voxel wide: pixel_factor / 1000 * object scale = voxel size
+        assert ob.data.pixel_factor / 1000.0 * scale == pytest.approx(vs, rel=1e-5)
     assert ob.matrix_world.translation.z == pytest.approx(6 * vs)   # a voxel above the 5 paper layers
     assert sheet.tool_settings.gpencil_sculpt.lock_axis == 'AXIS_Z'
 
@@ -40,9 +47,26 @@ def test_pressure_width_pencil_coordinates(sheet):
 
 def test_layer_thickness_change_adds_to_width(sheet):
     from pencilvox import drawing
-    drawing.find_drawing(sheet).data.layers["Pencil"].line_change = 3
+    ob = drawing.find_drawing(sheet)
+    if GPV3:   # the layer's radius offset, object units: 1.5 voxels
+        ob.data.layers["Pencil"].radius_offset = 1.5 * 2e-5 / ob.matrix_world.to_scale()[0]
+    else:
+        ob.data.layers["Pencil"].line_change = 3
     add_stroke(sheet, "pencil", [(5, 5), (30, 5)], line_width=5, material=red_material())
     assert _ops(sheet)["operations"][0]["width"] == pytest.approx(8.0, abs=1e-3)
+
+
+@pytest.mark.skipif(not GPV3, reason="Blender %s: Grease Pencil v2 strokes have one line width"
+                    % bpy.app.version_string)
+def test_v3_width_is_the_widest_point(sheet):
+    """v3 points carry their own radius (the brush's size times its pressure
+    curve): the operation's width is the widest point's diameter, and each
+    point's pressure its opacity."""
+    add_stroke(sheet, "pencil", [(10, 10), (30, 12), (50, 14)], [0.3, 0.9, 0.6],
+               radii=[2.0, 4.5, 3.0], material=red_material())
+    (op,) = _ops(sheet)["operations"]
+    assert op["width"] == pytest.approx(9.0, abs=1e-3)
+    assert [p[2] for p in op["points"]] == pytest.approx([0.3, 0.9, 0.6], abs=1e-4)
 
 
 def test_moved_sheet_and_drawing(sheet):
