@@ -94,11 +94,28 @@ def _split(nodes, links, vec, absorption, loc):
     return mx, color
 
 
+def _has_interface(ng):
+    """Blender 4.0+ declares a group's sockets in ``ng.interface`` (inputs / outputs are gone)."""
+    return hasattr(ng, "interface")
+
+
+def _sockets(ng, outputs):
+    """The group's declared input (or output) sockets, in order, in either API."""
+    if _has_interface(ng):
+        kind = 'OUTPUT' if outputs else 'INPUT'
+        return [it for it in ng.interface.items_tree
+                if it.item_type == 'SOCKET' and it.in_out == kind]
+    return list(ng.outputs if outputs else ng.inputs)
+
+
 def _interface(ng, specs, outputs):
-    coll = ng.outputs if outputs else ng.inputs
     for s in specs:
-        sock = coll.new(_SOCKET_TYPES[s.kind], s.name)
-        if s.default is not None:
+        if _has_interface(ng):
+            sock = ng.interface.new_socket(s.name, in_out='OUTPUT' if outputs else 'INPUT',
+                                           socket_type=_SOCKET_TYPES[s.kind])
+        else:
+            sock = (ng.outputs if outputs else ng.inputs).new(_SOCKET_TYPES[s.kind], s.name)
+        if s.default is not None and hasattr(sock, "default_value"):
             sock.default_value = s.default
         if s.min is not None and hasattr(sock, "min_value"):
             sock.min_value = s.min
@@ -115,8 +132,11 @@ def _new_group(name, inputs, outputs):
     if ng is None:
         ng = bpy.data.node_groups.new(name, "ShaderNodeTree")
     ng.nodes.clear()
-    ng.inputs.clear()
-    ng.outputs.clear()
+    if _has_interface(ng):
+        ng.interface.clear()
+    else:
+        ng.inputs.clear()
+        ng.outputs.clear()
     _interface(ng, inputs, False)
     _interface(ng, outputs, True)
     ng["pencilvox_group_version"] = transfer.GROUP_VERSION
@@ -126,8 +146,8 @@ def _new_group(name, inputs, outputs):
 def _group_is_current(ng, inputs, outputs):
     return (ng is not None and ng.bl_idname == "ShaderNodeTree"
             and ng.get("pencilvox_group_version") == transfer.GROUP_VERSION
-            and [s.name for s in ng.inputs] == transfer.input_names(inputs)
-            and [s.name for s in ng.outputs] == transfer.input_names(outputs))
+            and [s.name for s in _sockets(ng, False)] == transfer.input_names(inputs)
+            and [s.name for s in _sockets(ng, True)] == transfer.input_names(outputs))
 
 
 # ---------------------------------------------------------------- the groups

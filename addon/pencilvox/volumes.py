@@ -7,6 +7,7 @@ facts (size in voxels, voxel size) are kept as ID properties ``pencilvox_*`` on
 the Volume datablock: grids are sparse, so their bounds do not tell the size.
 """
 import os
+import sys
 
 import bpy
 
@@ -19,6 +20,33 @@ PROP_KEYS = ("size_x", "size_y", "size_z", "voxel_size_mm")
 
 class VolumeLoadError(CanvasFileError):
     """Blender could not load the grids of a .vdb (message from grids.error_message)."""
+
+
+def ensure_openvdb_module():
+    """Make OpenVDB's Python module importable as ``pyopenvdb`` (core/canvas_info.py).
+
+    Debian's Blender 3.4 sees Debian's ``pyopenvdb``.  Blender 4+ ships the
+    module as ``openvdb`` in its own Python's site-packages; PyPI's bpy module
+    (4.5, 5.0) has that folder too but not on sys.path, so it is added here.
+    """
+    try:
+        import pyopenvdb  # noqa: F401
+        return
+    except ImportError:
+        pass
+    try:
+        import openvdb
+    except ImportError:
+        site = os.path.join(bpy.utils.system_resource('PYTHON'), "lib",
+                            "python%d.%d" % sys.version_info[:2], "site-packages")
+        if not os.path.isdir(site):
+            return          # canvas_info reports the missing module
+        sys.path.append(site)
+        try:
+            import openvdb
+        except ImportError:
+            return
+    sys.modules.setdefault("pyopenvdb", openvdb)
 
 
 def _load_grids(vol, filepath):
@@ -89,6 +117,7 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
     that names the file and the reason; nothing is left behind on failure.
     """
     filepath = os.path.abspath(bpy.path.abspath(filepath))
+    ensure_openvdb_module()
     info = ci.read_canvas_info(filepath)      # format check, sizes (pyopenvdb)
     missing = ci.missing_grids(info)
     if missing:
@@ -131,6 +160,7 @@ def reload_canvas(ob, view_layer=None):
     vol = ob.data
     path = vol.filepath
     abspath = os.path.abspath(bpy.path.abspath(path))
+    ensure_openvdb_module()
     info = ci.read_canvas_info(abspath)
     view_layer = view_layer or bpy.context.view_layer
     vol.filepath = ""
