@@ -3,11 +3,15 @@
 
     blender -b --factory-startup --python addon/pencilvox/batch_render.py -- \\
         --vdb paper.vdb -o paper.png [--samples N] [--resolution WxH] \\
-        [--preset scan|raking|desk] [--paper white|brown|washi] [--layers]
+        [--preset scan|raking|desk] [--paper white|brown|washi] [--layers] [--no-denoise]
+    PYTHON addon/pencilvox/batch_render.py --vdb paper.vdb -o paper.png ...
+        (PYTHON: an interpreter with the bpy module, e.g. .venvs/bpy-4.5/bin/python)
 
 Defaults (core/framing.py): 8 samples, 16 volume bounces, a volume step
 rate from the image's voxels per pixel (framing.auto_step_rate: 2 for the
-pumpkin at 800 x 600), the reconstruction filter of core/postfilter.py.
+pumpkin at 800 x 600), denoised with OpenImageDenoise (albedo + normal
+passes) where this Blender has it (scene_setup.oidn_available: 4.5 / 5.0),
+else raw with the reconstruction filter of core/postfilter.py (3.4).
 ``--layers`` renders the compositing layers of scene_setup.setup_layers
 (view layers Scene, Paper, Pigment; film transparent; volume passes): a .exr
 output is a multilayer EXR with every layer and pass, any other format gets
@@ -78,12 +82,25 @@ def make_parser():
     p.add_argument("--smooth", type=float, default=None,
                    help="reconstruction filter: Gaussian std in voxels applied to the "
                         "linear image (default 0.5, see core/postfilter.py; 0 = off)")
+    p.add_argument("--no-denoise", dest="denoise", action="store_false", default=True,
+                   help="do not denoise (default: OpenImageDenoise with the albedo and normal "
+                        "passes where this Blender has it; Debian's 3.4 has not)")
+    p.add_argument("--denoise-prefilter", choices=("ACCURATE", "FAST", "NONE"),
+                   default="ACCURATE",
+                   help="OIDN's prefilter of the albedo / normal passes (default ACCURATE)")
+    p.add_argument("--seed", type=int, default=0, help="Cycles sampling seed (default 0)")
     p.add_argument("--save-blend", default=None, help="also save the set-up scene here")
     return p
 
 
 def script_args(argv):
-    return argv[argv.index("--") + 1:] if "--" in argv else []
+    """The script's own arguments: after "--" (blender -b --python batch_render.py -- ARGS),
+    or after the script (PYTHON batch_render.py ARGS, PYTHON having the bpy module)."""
+    if "--" in argv:
+        return argv[argv.index("--") + 1:]
+    if argv and os.path.basename(argv[0]) == os.path.basename(__file__):
+        return argv[1:]
+    return []
 
 
 def parse_args(args):
@@ -162,9 +179,14 @@ def run(a):
         kw["volume_bounces"] = a.volume_bounces
     step_rate = a.step_rate if a.step_rate is not None else \
         framing.auto_step_rate(info.size_x, info.size_y, *resolution)
+    try:
+        denoise = scene_setup.resolve_denoise(None if a.denoise else False)
+    except ValueError as exc:
+        raise UsageError(str(exc))
     scene_setup.apply_preset(scene, ob, preset=a.preset, samples=a.samples,
                              resolution=resolution, sun_elevation_deg=a.sun_elevation,
-                             step_rate=step_rate, **kw)
+                             step_rate=step_rate, denoise=denoise,
+                             denoise_prefilter=a.denoise_prefilter, seed=a.seed, **kw)
     if a.layers:
         scene_setup.setup_layers(scene, ob)
         scene_setup.setup_composite(scene)
@@ -175,7 +197,9 @@ def run(a):
     stem = os.path.join(os.path.dirname(out), ".%s.tmp-%d" % (
         os.path.splitext(os.path.basename(out))[0], os.getpid()))
     tmp = stem + ext
-    smooth = postfilter.SMOOTH_VOXELS if a.smooth is None else a.smooth
+    # The post-filter stands in for a denoiser: denoised renders skip it
+    # unless --smooth asks for it (docs/RENDERING.md, scripts/measure-denoise.py).
+    smooth = (0.0 if denoise else postfilter.SMOOTH_VOXELS) if a.smooth is None else a.smooth
     sigma = postfilter.sigma_pixels(smooth, info.size_x, info.size_y, *resolution)
     if a.layers:
         sigma = 0.0   # the layers are written as rendered (the filter reads one image)
@@ -190,10 +214,12 @@ def run(a):
     if a.save_blend:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(a.save_blend), check_existing=False)
         log("saved scene %s" % os.path.abspath(a.save_blend))
-    log("rendering %dx%d, preset %s, paper %s, %d samples, %d volume bounces, step rate %.2f%s "
-        "(Cycles CPU, %d threads)"
-        % (resolution[0], resolution[1], a.preset, a.paper, a.samples,
+    log("rendering %dx%d, preset %s, paper %s, %d samples, seed %d, %d volume bounces, "
+        "step rate %.2f, %s%s (Cycles CPU, %d threads)"
+        % (resolution[0], resolution[1], a.preset, a.paper, a.samples, a.seed,
            scene.cycles.volume_bounces, step_rate,
+           "denoised (OpenImageDenoise, albedo + normal, prefilter %s)" % a.denoise_prefilter
+           if denoise else "not denoised",
            ", layers %s" % "/".join(scene["pencilvox_layers"]) if a.layers else "", r.threads))
     t1 = time.time()
     try:

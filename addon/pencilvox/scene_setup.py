@@ -107,15 +107,68 @@ def setup_world(scene, color=WORLD_COLOR):
     return world
 
 
+DENOISE_PREFILTERS = ("ACCURATE", "FAST", "NONE")
+DEFAULT_DENOISE_PREFILTER = "ACCURATE"
+
+
+def oidn_available():
+    """True if this Blender's Cycles is built with OpenImageDenoise (run-time check).
+
+    PyPI's bpy 4.5 / 5.0 are; Debian's 3.4 is not (it fails a denoised render
+    with "Build without OpenImageDenoiser").
+    """
+    try:
+        import _cycles
+    except ImportError:
+        return False
+    return bool(getattr(_cycles, "with_openimagedenoise", False))
+
+
+def resolve_denoise(denoise):
+    """``denoise`` None -> on where OIDN exists; True on a Blender without it -> ValueError."""
+    if denoise is None:
+        return oidn_available()
+    if denoise and not oidn_available():
+        raise ValueError("this Blender %s has no OpenImageDenoise: render without denoising"
+                         % bpy.app.version_string)
+    return bool(denoise)
+
+
+def setup_denoising(scene, denoise=None, prefilter=DEFAULT_DENOISE_PREFILTER):
+    """Final-render denoising: OIDN on the CPU with the albedo and normal passes.
+
+    ``denoise``: None = on where this Blender has OIDN, else off; returns
+    whether it is on.  ``prefilter`` (ACCURATE / FAST / NONE) is OIDN's
+    treatment of the albedo and normal passes.
+    """
+    cy = scene.cycles
+    on = resolve_denoise(denoise)
+    if prefilter not in DENOISE_PREFILTERS:
+        raise ValueError("denoise prefilter must be one of %s, got %r"
+                         % (", ".join(DENOISE_PREFILTERS), prefilter))
+    cy.use_denoising = on
+    cy.use_preview_denoising = False
+    if on:
+        cy.denoiser = 'OPENIMAGEDENOISE'
+        cy.denoising_input_passes = 'RGB_ALBEDO_NORMAL'
+        cy.denoising_prefilter = prefilter
+        if hasattr(cy, "denoising_quality"):       # 4.1+
+            cy.denoising_quality = 'HIGH'
+        if hasattr(cy, "denoising_use_gpu"):       # 4.1+: this project renders on the CPU
+            cy.denoising_use_gpu = False
+    scene["pencilvox_denoise"] = on
+    return on
+
+
 def setup_cycles(scene, samples=16, resolution=None, info=None, seed=0,
-                 volume_bounces=VOLUME_BOUNCES, step_rate=1.0):
+                 volume_bounces=VOLUME_BOUNCES, step_rate=1.0, denoise=None,
+                 denoise_prefilter=DEFAULT_DENOISE_PREFILTER):
     scene.render.engine = 'CYCLES'
     cy = scene.cycles
     cy.device = 'CPU'
     cy.samples = int(samples)
     cy.use_adaptive_sampling = False
-    cy.use_denoising = False          # no OpenImageDenoise in Debian's build
-    cy.use_preview_denoising = False
+    setup_denoising(scene, denoise, denoise_prefilter)
     cy.seed = int(seed)
     cy.volume_bounces = max(2, int(volume_bounces))   # >= 2: white paper, not grey
     cy.max_bounces = cy.volume_bounces + 8
@@ -189,8 +242,12 @@ def setup_desk(scene, info, framing_info):
 
 def apply_preset(scene, canvas_ob, preset="scan", samples=16, resolution=None,
                  sun_azimuth_deg=framing.DEFAULT_SUN_AZIMUTH_DEG, sun_elevation_deg=None,
-                 volume_bounces=VOLUME_BOUNCES, step_rate=1.0):
-    """Set up camera, light, world and Cycles for ``canvas_ob``; returns the CanvasInfo."""
+                 volume_bounces=VOLUME_BOUNCES, step_rate=1.0, denoise=None,
+                 denoise_prefilter=DEFAULT_DENOISE_PREFILTER, seed=0):
+    """Set up camera, light, world and Cycles for ``canvas_ob``; returns the CanvasInfo.
+
+    ``denoise``: None = OIDN where available (setup_denoising), True / False.
+    """
     from .volumes import canvas_info_of
 
     info = canvas_info_of(canvas_ob)
@@ -208,7 +265,8 @@ def apply_preset(scene, canvas_ob, preset="scan", samples=16, resolution=None,
     setup_sun(scene, elevation, sun_azimuth_deg,
               irradiance=SHEET_IRRADIANCE * framing.preset_irradiance(preset))
     setup_cycles(scene, samples=samples, resolution=resolution, info=info,
-                 volume_bounces=volume_bounces, step_rate=step_rate)
+                 volume_bounces=volume_bounces, step_rate=step_rate, denoise=denoise,
+                 denoise_prefilter=denoise_prefilter, seed=seed)
     scene["pencilvox_preset"] = preset
     return info
 
