@@ -32,11 +32,21 @@ namespace fs = std::filesystem;
 
 struct RenderOptions {
   std::string input, output, preset = "scan", resolution, blender, paper = "white";
-  int samples = 0;
+  std::string denoise_prefilter;
+  int samples = 0, seed = 0;
   double sun_elevation = 0, sun_azimuth = 0, step_rate = 0;
-  bool layers = false;
-  CLI::Option *elevation_option = nullptr, *azimuth_option = nullptr;
+  bool layers = false, no_denoise = false;
+  CLI::Option *elevation_option = nullptr, *azimuth_option = nullptr, *seed_option = nullptr;
 };
+
+/// True if `program` names a Python interpreter (python, python3, python3.11...)
+/// rather than a Blender binary: judged by its file name as given, because a
+/// venv's bin/python is a symlink to the system's python3.
+bool is_python(const std::string& program) {
+  const std::string name = fs::path(program).filename().string();
+  if (name.rfind("python", 0) != 0) return false;
+  return name.find_first_not_of("0123456789.", 6) == std::string::npos;
+}
 
 std::string batch_script() {
   if (const char* env = std::getenv("PENCILVOX_BATCH_SCRIPT")) return env;
@@ -84,7 +94,18 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
                 "compositing layers Scene / Paper / Pigment, film transparent, volume passes: a .exr output is a "
                 "multilayer EXR, other formats get the composite");
   sub->add_option("--resolution", opt->resolution, "image size WxH (default: the sheet's aspect, 1 px per column up to 1600)");
-  sub->add_option("--blender", opt->blender, "Blender executable (default: $BLENDER or blender)");
+  sub->add_flag("--no-denoise", opt->no_denoise,
+                "do not denoise (default: OpenImageDenoise with the albedo and normal passes where the Blender has "
+                "it, as 4.5 and 5.0 do; Debian's 3.4 has not and renders raw with the post-filter)");
+  sub->add_option("--denoise-prefilter", opt->denoise_prefilter,
+                  "OIDN prefilter of the albedo / normal passes: ACCURATE (default), FAST or NONE")
+      ->check(CLI::IsMember({"ACCURATE", "FAST", "NONE"}));
+  opt->seed_option = sub->add_option("--seed", opt->seed, "Cycles sampling seed (default 0)");
+  sub->add_option("--blender", opt->blender,
+                  "Blender to render with: a Blender binary (run as BLENDER -b --python batch_render.py -- ...), or a "
+                  "Python interpreter whose environment has the bpy module, e.g. .venvs/bpy-4.5/bin/python (run as "
+                  "PYTHON batch_render.py ...; recognised by its name python, python3, python3.11...); default: "
+                  "$BLENDER, else blender on PATH");
   return [opt, &global] {
     check_output_path(opt->output);
     if (!opt->resolution.empty()) parse_size("--resolution", opt->resolution);
@@ -105,15 +126,21 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
     }
     const char* env_blender = std::getenv("BLENDER");
     const std::string blender = !opt->blender.empty() ? opt->blender : env_blender ? env_blender : "blender";
-    std::vector<std::string> args = {blender, "-b", "--factory-startup", "--python-exit-code", "1",
-                                     "--python", batch_script(), "--", "--vdb", vdb, "-o", opt->output,
-                                     "--preset", opt->preset};
+    std::vector<std::string> args;
+    if (is_python(blender))
+      args = {blender, batch_script()};
+    else
+      args = {blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", batch_script(), "--"};
+    args.insert(args.end(), {"--vdb", vdb, "-o", opt->output, "--preset", opt->preset});
     args.insert(args.end(), {"--paper", opt->paper});
     if (opt->samples > 0) args.insert(args.end(), {"--samples", std::to_string(opt->samples)});
     if (opt->elevation_option->count() > 0) args.insert(args.end(), {"--sun-elevation", fmt::format("{}", opt->sun_elevation)});
     if (opt->azimuth_option->count() > 0) args.insert(args.end(), {"--sun-azimuth", fmt::format("{}", opt->sun_azimuth)});
     if (opt->step_rate > 0) args.insert(args.end(), {"--step-rate", fmt::format("{}", opt->step_rate)});
     if (opt->layers) args.push_back("--layers");
+    if (opt->no_denoise) args.push_back("--no-denoise");
+    if (!opt->denoise_prefilter.empty()) args.insert(args.end(), {"--denoise-prefilter", opt->denoise_prefilter});
+    if (opt->seed_option->count() > 0) args.insert(args.end(), {"--seed", std::to_string(opt->seed)});
     if (!opt->resolution.empty()) args.insert(args.end(), {"--resolution", opt->resolution});
     const int status = run(args);
     std::error_code ec;
