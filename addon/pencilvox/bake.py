@@ -548,6 +548,9 @@ class PENCILVOX_OT_render(bpy.types.Operator):
             return {'CANCELLED'}
         if not bpy.app.background:
             bpy.ops.render.render('INVOKE_DEFAULT')
+        self.report({'INFO'}, "Rendering %d samples, %s" % (
+            context.scene.cycles.samples,
+            "denoised (OpenImageDenoise)" if context.scene.cycles.use_denoising else "not denoised"))
         return {'FINISHED'}
 
 

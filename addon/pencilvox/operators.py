@@ -48,9 +48,12 @@ class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
 def _apply(scene, ob, settings):
     info = volumes.canvas_info_of(ob)
     res = framing.render_resolution(info.size_x, info.size_y, settings.resolution_x)
+    # Denoise: None = with OIDN where this Blender has it; the checkbox turns it off.
+    denoise = None if getattr(settings, "denoise", True) else False
     return scene_setup.apply_preset(scene, ob, preset=settings.preset, samples=settings.samples,
                                     resolution=res,
-                                    sun_azimuth_deg=math.degrees(settings.sun_azimuth))
+                                    sun_azimuth_deg=math.degrees(settings.sun_azimuth),
+                                    denoise=denoise)
 
 
 class PENCILVOX_OT_reload_vdb(bpy.types.Operator):

@@ -220,6 +220,10 @@ class PencilvoxSettings(bpy.types.PropertyGroup):
         name="Sun azimuth", subtype='ANGLE', default=math.radians(framing.DEFAULT_SUN_AZIMUTH_DEG),
         description="Direction the light comes from, counter-clockwise from +X")
     samples: bpy.props.IntProperty(name="Samples", min=1, soft_max=1024, default=16)
+    denoise: bpy.props.BoolProperty(
+        name="Denoise", default=True,
+        description="Denoise renders with OpenImageDenoise (albedo and normal passes) where this "
+                    "Blender has it (4.5, 5.0; not Debian's 3.4)")
     resolution_x: bpy.props.IntProperty(
         name="Width", min=1, max=framing.MAX_SIDE, default=framing.DEFAULT_WIDTH,
         description="Image width in pixels; the height follows the sheet's aspect ratio")

@@ -223,6 +223,13 @@ class PENCILVOX_PT_canvas(_Panel, bpy.types.Panel):
         col.prop(settings, "sun_azimuth")
         col.prop(settings, "samples")
         col.prop(settings, "resolution_x")
+        from . import scene_setup
+        row = layout.row()
+        if scene_setup.oidn_available():
+            row.prop(settings, "denoise")
+        else:
+            row.enabled = False
+            row.prop(settings, "denoise", text="Denoise (no OpenImageDenoise here)")
         layout.operator("pencilvox.setup_render", icon='SCENE')
 
 
