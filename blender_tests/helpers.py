@@ -6,6 +6,20 @@ import bpy
 import numpy as np
 
 
+def ensure_openvdb():
+    """Let ``import pyopenvdb`` work in every Blender the tests run in.
+
+    PyPI's bpy 4.5 / 5.0 ship OpenVDB's module as ``openvdb`` in a folder that
+    is not on sys.path; pencilvox.volumes.ensure_openvdb_module adds it and
+    registers it as ``pyopenvdb`` (what the add-on and the stand-in import).
+    """
+    from pencilvox import volumes
+    volumes.ensure_openvdb_module()
+
+
+ensure_openvdb()       # at import: the stand-in canvas fixtures need it before any test runs
+
+
 def luminance(rgb):
     """Rec. 709 luma of (..., 3) sRGB-encoded values."""
     return rgb[..., 0] * 0.2126 + rgb[..., 1] * 0.7152 + rgb[..., 2] * 0.0722

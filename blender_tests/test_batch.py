@@ -2,19 +2,28 @@
 """The batch entry point addon/pencilvox/batch_render.py, run in a child Blender."""
 import os
 import subprocess
+import sys
 
+import bpy
 import pytest
 
-from conftest import ADDON_PARENT
+from conftest import ADDON_PARENT, python_in_blender_command
 
 SCRIPT = os.path.join(ADDON_PARENT, "pencilvox", "batch_render.py")
 
 
-def _run(blender, *args, timeout=300):
-    proc = subprocess.run([blender, "-b", "--factory-startup", "--python", SCRIPT, "--", *args],
+def _run(_blender, *args, timeout=300):
+    """The batch script in a Blender like this one: ``blender -b ... --python SCRIPT -- ARGS``,
+    or with the bpy module ``PYTHON SCRIPT -- ARGS`` (both forms are accepted)."""
+    proc = subprocess.run([*python_in_blender_command(), SCRIPT, "--", *args],
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                           timeout=timeout)
     return proc
+
+
+def _oidn():
+    from pencilvox import scene_setup
+    return scene_setup.oidn_available()
 
 
 def test_batch_render_from_source_tree(blender_binary, canvas, tmp_path):
@@ -50,7 +59,8 @@ def test_batch_render_reconstruction_filter(blender_binary, canvas, tmp_path):
     for smooth in ("0", "4"):
         out = str(tmp_path / ("smooth%s.png" % smooth))
         p = _run(blender_binary, "--vdb", canvas.path, "-o", out, "--samples", "2",
-                 "--resolution", "64", "--volume-bounces", "2", "--smooth", smooth)
+                 "--resolution", "64", "--volume-bounces", "2", "--smooth", smooth,
+                 "--no-denoise")
         assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
         logs[smooth] = p.stdout
         images[smooth], size = _pixels(out)
@@ -83,3 +93,48 @@ def test_batch_render_errors(blender_binary, canvas, tmp_path, args, message):
     errors = [line for line in p.stderr.splitlines() if line.startswith("pencilvox-render: error")]
     assert len(errors) == 1 and message in errors[0], p.stderr
     assert not os.path.exists(tmp_path / "x.png")
+
+
+def test_batch_script_accepts_both_ways_of_being_called(canvas, tmp_path):
+    """``blender -b --python batch_render.py -- ARGS`` and ``PYTHON batch_render.py ARGS``."""
+    args = ["--vdb", str(tmp_path / "missing.vdb"), "-o", str(tmp_path / "x.png")]
+    if bpy.app.binary_path:
+        cmds = [[bpy.app.binary_path, "-b", "--factory-startup", "--python", SCRIPT, "--", *args]]
+    else:   # the bpy module: with and without "--"
+        cmds = [[sys.executable, SCRIPT, *args], [sys.executable, SCRIPT, "--", *args]]
+    for cmd in cmds:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                           timeout=120)
+        assert p.returncode == 2 and "no such file" in p.stderr, (cmd, p.stderr[-2000:])
+
+
+def test_batch_render_denoises_where_blender_has_oidn(canvas, tmp_path):
+    out = str(tmp_path / "dn.png")
+    p = _run(None, "--vdb", canvas.path, "-o", out, "--samples", "2", "--resolution", "48",
+             "--volume-bounces", "2", "--seed", "3")
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert os.path.isfile(out)
+    assert "seed 3" in p.stdout
+    if _oidn():
+        assert "denoised (OpenImageDenoise, albedo + normal, prefilter ACCURATE)" in p.stdout
+        assert "reconstruction filter" not in p.stdout     # the post-filter is for raw renders
+    else:
+        assert "not denoised" in p.stdout, p.stdout[-2000:]
+    p = _run(None, "--vdb", canvas.path, "-o", out, "--samples", "1", "--resolution", "48",
+             "--volume-bounces", "2", "--no-denoise")
+    assert p.returncode == 0 and "not denoised" in p.stdout, p.stdout[-3000:] + p.stderr[-3000:]
+
+
+def test_cli_render_with_this_blender(request, canvas, tmp_path):
+    """``pencilvox render --blender X``: X is Blender's binary, or this interpreter with bpy."""
+    cli = request.config.getoption("--pencilvox-cli")
+    if not cli:
+        pytest.skip("needs the solver CLI (--cli)")
+    blender = bpy.app.binary_path or sys.executable
+    out = tmp_path / "cli.png"
+    p = subprocess.run([cli, "render", canvas.path, "-o", str(out), "--blender", blender,
+                        "--samples", "1", "--resolution", "32", "--seed", "2"],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert out.is_file() and "rendered in" in p.stdout
+    assert ("denoised (OpenImageDenoise" in p.stdout) == _oidn(), p.stdout[-2000:]

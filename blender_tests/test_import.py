@@ -5,6 +5,7 @@ import os
 import bpy
 import pytest
 
+import helpers  # noqa: F401  (makes pyopenvdb importable in bpy 4.5 / 5.0)
 import standin_canvas
 
 ALL_GRIDS = {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
@@ -46,8 +47,10 @@ def test_import_operator_grids_and_real_size(addon, canvas):
     assert dy == pytest.approx(ny * vs, abs=1.01 * vs), (dy, ny * vs)
     assert 0 < dz <= meta["pencilvox_size_z"] * vs + 1e-9
     bb = [tuple(v) for v in ob.bound_box]
-    assert min(v[0] for v in bb) == pytest.approx(0.0, abs=1e-9)
-    assert min(v[1] for v in bb) == pytest.approx(0.0, abs=1e-9)
+    # 5.0's bounds reach the voxels' edges: half a voxel before the first centre (measured).
+    lo = -0.5 * vs if bpy.app.version >= (5, 0, 0) else 0.0
+    assert min(v[0] for v in bb) == pytest.approx(lo, abs=1e-9)
+    assert min(v[1] for v in bb) == pytest.approx(lo, abs=1e-9)
 
     assert vol["pencilvox_size_x"] == nx and vol["pencilvox_size_y"] == ny
     assert vol["pencilvox_voxel_size_mm"] == pytest.approx(vs * 1000.0)
@@ -76,18 +79,35 @@ def test_volume_name_avoids_cycles_mesh_offset(addon, canvas):
     assert canvas_info_of(ob).size_x == dims[0]
 
 
+def _bounds_voxels(n):
+    """Width in voxels Blender gives a volume of n voxels: centre to centre up to 4.5
+    (n - 1, OpenVDB's index bounds), voxel edge to edge from 5.0 (n); measured."""
+    return n if bpy.app.version >= (5, 0, 0) else n - 1
+
+
 def test_reload_rewritten_file(addon, tmp_path):
     path = str(tmp_path / "sheet.vdb")
     standin_canvas.write_canvas(path, size=(64, 48), seed=1)
     ob = _import(path)
     bpy.context.view_layer.update()
-    assert ob.dimensions[0] == pytest.approx(63 * 2e-5, rel=1e-3)
+    assert ob.dimensions[0] == pytest.approx(_bounds_voxels(64) * 2e-5, rel=1e-3)
     standin_canvas.write_canvas(path, size=(96, 40), seed=2)     # the solver rewrote it
     assert bpy.ops.pencilvox.reload_vdb() == {'FINISHED'}
     assert ob.data.grids.is_loaded
     assert ob.data["pencilvox_size_x"] == 96 and ob.data["pencilvox_size_y"] == 40
     bpy.context.view_layer.update()
-    assert ob.dimensions[0] == pytest.approx(95 * 2e-5, rel=1e-3)
+    assert ob.dimensions[0] == pytest.approx(_bounds_voxels(96) * 2e-5, rel=1e-3)
+    from pencilvox import volumes
+    assert volumes.source_path(ob.data) == os.path.abspath(path)
+    # 4.2+ caches files by path for the session: the reload reads a fresh alias.
+    assert (ob.data.filepath != path) == volumes.FILE_CACHE_KEEPS_PATHS
+    standin_canvas.write_canvas(path, size=(80, 40), seed=2)     # and again
+    assert bpy.ops.pencilvox.reload_vdb() == {'FINISHED'}
+    bpy.context.view_layer.update()
+    assert ob.dimensions[0] == pytest.approx(_bounds_voxels(80) * 2e-5, rel=1e-3)
+    aliases = os.listdir(os.path.join(str(tmp_path), volumes.RELOAD_DIR)) \
+        if volumes.FILE_CACHE_KEEPS_PATHS else []
+    assert len(aliases) <= 1, aliases                   # the previous alias is cleaned up
 
 
 def _no_volumes_left():

@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from conftest import ADDON_PARENT
+from conftest import ADDON_PARENT, python_in_blender_command
 from helpers import load_image_rgb, luminance, render_to
 
 SCRIPT = os.path.join(ADDON_PARENT, "pencilvox", "batch_render.py")
@@ -95,7 +95,7 @@ def test_layers_split_paper_and_pigment(standin):
 
 def test_batch_layers_write_a_multilayer_exr(blender_binary, standin, tmp_path):
     out = str(tmp_path / "layers.exr")
-    p = subprocess.run([blender_binary, "-b", "--factory-startup", "--python", SCRIPT, "--",
+    p = subprocess.run([*python_in_blender_command(), SCRIPT, "--",
                         "--vdb", standin.path, "-o", out, "--samples", "1", "--resolution", "48",
                         "--preset", "desk", "--layers", "--volume-bounces", "2"],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=600)
@@ -105,3 +105,33 @@ def test_batch_layers_write_a_multilayer_exr(blender_binary, standin, tmp_path):
     for channel in (b"Paper.Combined.R", b"Pigment.Combined.A", b"Scene.Combined.G",
                     b"Paper.VolumeDir.R", b"Pigment.VolumeInd.B"):
         assert channel in head, channel
+
+
+def test_composite_is_pigment_over_paper_over_scene(standin, tmp_path):
+    """The compositor's tree in this Blender's API (5.0: a node group, no Composite node),
+    rendered: the composite shows the sheet and the desk, not a black or empty image."""
+    from pencilvox import scene_setup
+    ob, _ = _import(standin.path)
+    scene = bpy.context.scene
+    scene_setup.apply_preset(scene, ob, preset="desk", samples=1, resolution=(48, 36),
+                             volume_bounces=2, denoise=False)
+    scene_setup.setup_layers(scene, ob)
+    nt = scene_setup.setup_composite(scene)
+    if bpy.app.version >= (5, 0, 0):
+        assert scene.compositing_node_group == nt and nt.bl_idname == "CompositorNodeTree"
+        final = next(n for n in nt.nodes if n.bl_idname == "NodeGroupOutput").inputs["Image"]
+    else:
+        assert scene.use_nodes and scene.node_tree == nt
+        final = next(n for n in nt.nodes if n.bl_idname == "CompositorNodeComposite").inputs["Image"]
+    layers = sorted(n.layer for n in nt.nodes if n.bl_idname == "CompositorNodeRLayers")
+    assert layers == ["Paper", "Pigment", "Scene"]
+    last = final.links[0].from_node
+    assert last.bl_idname == "CompositorNodeAlphaOver"
+    fg = [l.from_node for s in last.inputs for l in s.links if l.from_node.bl_idname ==
+          "CompositorNodeRLayers"]
+    assert [n.layer for n in fg] == ["Pigment"]
+    rgb = load_image_rgb(render_to(str(tmp_path / "comp.png")))
+    lum = luminance(rgb)
+    centre, corner = lum[14:22, 18:30].mean(), lum[:4, :6].mean()
+    print("composite: centre %.3f, corner %.3f" % (centre, corner))
+    assert centre > 0.3 and corner > 0.05 and centre > corner   # paper over the desk

@@ -57,13 +57,14 @@ def _render_pair(tmp_path, stem, samples=None):
     return a, b
 
 
-def _scan(path, vdb, preset="scan", res=RES, samples=SAMPLES, render=True):
+def _scan(path, vdb, preset="scan", res=RES, samples=SAMPLES, render=True, denoise=False):
+    """Import and set up a scan; raw by default (the thresholds above are for raw noise)."""
     from pencilvox import scene_setup, volumes
     from pencilvox.core import framing
     ob, info = volumes.import_canvas(vdb)
     resolution = framing.render_resolution(info.size_x, info.size_y, res[0])
     scene_setup.apply_preset(bpy.context.scene, ob, preset=preset, samples=samples,
-                             resolution=resolution)
+                             resolution=resolution, denoise=denoise)
     if not render:
         return ob, info, None
     render_to(path)
@@ -174,7 +175,7 @@ def test_cycles_mesh_offset_bug_is_why_we_rename(standin, tmp_path):
     ob.data.name = bad
     assert ob.data.name == bad
     scene_setup.apply_preset(bpy.context.scene, ob, samples=2, resolution=(40, 30),
-                             volume_bounces=2)
+                             volume_bounces=2, denoise=False)
     lum = luminance(load_image_rgb(render_to(str(tmp_path / "bad.png"))))
     assert lum.mean() < 0.2 and lum.std() < 0.01, (lum.mean(), lum.std())
 
@@ -237,7 +238,7 @@ def test_paper_renders_near_its_preset_color(red_patch, tmp_path, paper):
     from pencilvox.core import transfer
     ob, info = volumes.import_canvas(red_patch.path, paper=paper)
     scene_setup.apply_preset(bpy.context.scene, ob, preset="scan", samples=8,
-                             resolution=(128, 96))
+                             resolution=(128, 96), denoise=False)
     rgb = load_image_rgb(render_to(str(tmp_path / ("%s.png" % paper))))
     got = np.mean([_region(rgb, b) for b in PAPER], axis=0)
     want = np.array(_srgb(transfer.paper_preset(paper)))
@@ -245,3 +246,51 @@ def test_paper_renders_near_its_preset_color(red_patch, tmp_path, paper):
     assert np.all(np.abs(got - want) < 0.1), (got, want)
     if paper == "brown":
         assert got[0] > got[1] > got[2]
+
+
+def test_denoising_settings_follow_the_blender(standin):
+    """Denoising is on by default exactly where Cycles has OpenImageDenoise."""
+    import _cycles
+    from pencilvox import scene_setup, volumes
+    ob, _ = volumes.import_canvas(standin.path)
+    scene = bpy.context.scene
+    has_oidn = bool(getattr(_cycles, "with_openimagedenoise", False))
+    assert scene_setup.oidn_available() == has_oidn
+    # Measured: PyPI's bpy 4.5 and 5.0 have it, Debian's 3.4 has not.
+    assert has_oidn == (bpy.app.version >= (4, 0, 0)), bpy.app.version_string
+    scene_setup.apply_preset(scene, ob, samples=1, resolution=(16, 12))
+    cy = scene.cycles
+    assert cy.use_denoising == has_oidn and scene["pencilvox_denoise"] == has_oidn
+    if has_oidn:
+        assert (cy.denoiser, cy.denoising_input_passes, cy.denoising_prefilter) == \
+            ('OPENIMAGEDENOISE', 'RGB_ALBEDO_NORMAL', 'ACCURATE')
+        assert not cy.denoising_use_gpu
+    else:
+        with pytest.raises(ValueError, match="no OpenImageDenoise"):
+            scene_setup.apply_preset(scene, ob, samples=1, resolution=(16, 12), denoise=True)
+    scene_setup.apply_preset(scene, ob, samples=1, resolution=(16, 12), denoise=False)
+    assert not cy.use_denoising
+
+
+def test_denoised_scan_keeps_the_texture_and_loses_the_noise(canvas, tmp_path):
+    """8 samples denoised (OIDN, albedo + normal): less noise than raw, texture kept.
+
+    noise = std of (seed 0 - seed 1) / sqrt(2); texture std = sqrt(cov) of the
+    pair, as above (the denoiser's output of two seeds shares the texture).
+    """
+    from pencilvox import scene_setup
+    if not scene_setup.oidn_available():
+        pytest.skip("Blender %s has no OpenImageDenoise (Debian's 3.4 build)"
+                    % bpy.app.version_string)
+    stats = {}
+    for denoise in (False, True):
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        _scan(None, canvas.path, samples=8, render=False, denoise=denoise)
+        a, b = _render_pair(tmp_path, "dn%d" % denoise)
+        tex, corr = texture_stats(a, b)
+        stats[denoise] = (float(np.std(a - b) / np.sqrt(2)), tex, float(a.mean()))
+        print("denoise %s: noise %.4f, texture std %.4f, mean %.3f" % ((denoise,) + stats[denoise]))
+    (n_raw, t_raw, m_raw), (n_dn, t_dn, m_dn) = stats[False], stats[True]
+    assert n_dn < 0.5 * n_raw, stats
+    assert t_dn > 0.02 and t_dn > 0.5 * t_raw, stats
+    assert abs(m_dn - m_raw) < 0.03, stats          # the denoiser keeps the exposure

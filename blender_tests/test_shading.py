@@ -8,7 +8,11 @@ material (pv_paper, pv_pigment).
 import bpy
 import pytest
 
+import helpers  # noqa: F401  (makes pyopenvdb importable in bpy 4.5 / 5.0)
 import standin_canvas
+
+
+from pencilvox import shading  # noqa: E402
 
 
 def _import(path, **kw):
@@ -37,10 +41,13 @@ def test_material_has_the_documented_node_groups(addon, canvas):
     for node, ins, outs in ((paper, transfer.PAPER_INPUTS, transfer.PAPER_OUTPUTS),
                             (pigment, transfer.PIGMENT_INPUTS, transfer.PIGMENT_OUTPUTS)):
         ng = node.node_tree
-        assert [s.name for s in ng.inputs] == transfer.input_names(ins)
-        assert [s.name for s in ng.outputs] == transfer.input_names(outs)
+        # 4.0+: the sockets are declared in ng.interface (ng.inputs / outputs are gone).
+        declared_in, declared_out = shading._sockets(ng, False), shading._sockets(ng, True)
+        assert hasattr(ng, "interface") == (bpy.app.version >= (4, 0, 0))
+        assert [s.name for s in declared_in] == transfer.input_names(ins)
+        assert [s.name for s in declared_out] == transfer.input_names(outs)
         assert [s.name for s in node.inputs] == transfer.input_names(ins)
-        for spec, sock in zip(ins, ng.inputs):
+        for spec, sock in zip(ins, declared_in):
             assert sock.description == spec.description
         assert ng["pencilvox_group_version"] == transfer.GROUP_VERSION
 

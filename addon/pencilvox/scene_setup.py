@@ -94,7 +94,8 @@ def setup_sun(scene, elevation_deg, azimuth_deg, irradiance=SHEET_IRRADIANCE):
 
 def setup_world(scene, color=WORLD_COLOR):
     world = bpy.data.worlds.get(WORLD_NAME) or bpy.data.worlds.new(WORLD_NAME)
-    world.use_nodes = True
+    if bpy.app.version < (5, 0, 0):     # always on from 5.0 (use_nodes deprecated)
+        world.use_nodes = True
     bg = world.node_tree.nodes.get("Background")
     if bg is None:
         bg = world.node_tree.nodes.new("ShaderNodeBackground")
@@ -229,7 +230,8 @@ def setup_desk(scene, info, framing_info):
     ob.location = (w / 2.0, h / 2.0, -0.1 * info.voxel_size_m)
     ob.scale = (size, size, 1.0)
     mat = bpy.data.materials.get(DESK_NAME) or bpy.data.materials.new(DESK_NAME)
-    mat.use_nodes = True
+    if bpy.app.version < (5, 0, 0):     # always on from 5.0 (use_nodes deprecated)
+        mat.use_nodes = True
     bsdf = mat.node_tree.nodes.get("Principled BSDF")
     if bsdf is not None:
         bsdf.inputs["Base Color"].default_value = (*DESK_COLOR, 1.0)
@@ -367,13 +369,49 @@ def setup_layers(scene, canvas_ob, passes=True):
     return layers
 
 
-def setup_composite(scene, background=(0.0, 0.0, 0.0)):
-    """Compositor: Scene, then Paper, then Pigment, alpha-over in that order."""
+COMPOSITE_GROUP = "Pencilvox Layers"
+
+
+def _composite_tree(scene):
+    """(node tree, the socket its final image goes to), emptied, in either compositor API.
+
+    Blender 5.0 dropped ``scene.node_tree`` and the Composite node: the
+    compositor is a node group (``scene.compositing_node_group``) whose Group
+    Output "Image" is the composite.  Up to 4.5 it is the scene's own tree
+    (``use_nodes``) ending in a Composite node.
+    """
+    if hasattr(scene, "compositing_node_group"):               # 5.0+
+        ng = scene.compositing_node_group
+        if ng is None:
+            ng = bpy.data.node_groups.get(COMPOSITE_GROUP)
+            if ng is None or ng.bl_idname != "CompositorNodeTree":
+                ng = bpy.data.node_groups.new(COMPOSITE_GROUP, "CompositorNodeTree")
+            scene.compositing_node_group = ng
+        ng.nodes.clear()
+        ng.interface.clear()
+        ng.interface.new_socket("Image", in_out='OUTPUT', socket_type='NodeSocketColor')
+        out = ng.nodes.new("NodeGroupOutput")
+        out.location = (900, 0)
+        return ng, out.inputs["Image"]
     scene.use_nodes = True
     nt = scene.node_tree
     nt.nodes.clear()
     comp = nt.nodes.new("CompositorNodeComposite")
     comp.location = (900, 0)
+    return nt, comp.inputs["Image"]
+
+
+def _alpha_over_inputs(node):
+    """(background, foreground) inputs of an Alpha Over node (named in 5.0, by index before)."""
+    names = [s.name for s in node.inputs]
+    if "Background" in names and "Foreground" in names:
+        return node.inputs["Background"], node.inputs["Foreground"]
+    return node.inputs[1], node.inputs[2]
+
+
+def setup_composite(scene, background=(0.0, 0.0, 0.0)):
+    """Compositor: Scene, then Paper, then Pigment, alpha-over in that order."""
+    nt, final = _composite_tree(scene)
     prev = None
     for n, name in enumerate((LAYER_SCENE, LAYER_PAPER, LAYER_PIGMENT)):
         rl = nt.nodes.new("CompositorNodeRLayers")
@@ -384,8 +422,9 @@ def setup_composite(scene, background=(0.0, 0.0, 0.0)):
             continue
         over = nt.nodes.new("CompositorNodeAlphaOver")
         over.location = (300 + 200 * n, -150 * n)
-        nt.links.new(prev, over.inputs[1])
-        nt.links.new(rl.outputs["Image"], over.inputs[2])
+        bg, fg = _alpha_over_inputs(over)
+        nt.links.new(prev, bg)
+        nt.links.new(rl.outputs["Image"], fg)
         prev = over.outputs["Image"]
-    nt.links.new(prev, comp.inputs["Image"])
+    nt.links.new(prev, final)
     return nt

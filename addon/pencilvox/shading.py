@@ -322,7 +322,8 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     mat["pencilvox_paper_look"] = look.name if isinstance(paper, str) else "custom"
     # The ramp makes a surface sharper than a voxel: march it in half voxels.
     mat.cycles.volume_step_rate = transfer.VOLUME_STEP_RATE
-    mat.use_nodes = True
+    if bpy.app.version < (5, 0, 0):     # always on from 5.0 (use_nodes deprecated)
+        mat.use_nodes = True
     nt = mat.node_tree
     nodes, links = nt.nodes, nt.links
     nodes.clear()

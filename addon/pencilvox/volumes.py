@@ -6,6 +6,7 @@ keeps location 0 and scale 1 and the sheet has its real size.  The canvas
 facts (size in voxels, voxel size) are kept as ID properties ``pencilvox_*`` on
 the Volume datablock: grids are sparse, so their bounds do not tell the size.
 """
+import itertools
 import os
 import sys
 
@@ -151,21 +152,71 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
     return ob, info
 
 
+# Blender 4.2+ (measured in 4.5 and 5.0) keeps every .vdb it has read in a
+# session-wide file cache keyed by the path: the grid list, metadata and
+# transforms of a file stay cached after its volumes drop it (only voxel trees
+# are ever unloaded), so a rewritten file at the same path reloads stale.
+# There the reload reads the file through a new path: a hard link (or copy)
+# beside it, SOURCE_KEY keeping the real path.
+FILE_CACHE_KEEPS_PATHS = bpy.app.version >= (4, 2, 0)
+SOURCE_KEY = "pencilvox_source_path"
+RELOAD_DIR = ".pencilvox-reload"
+_ALIAS_COUNTER = itertools.count(1)
+
+
+def source_path(vol):
+    """Absolute path of the file a canvas volume shows (the original, not a reload alias)."""
+    return os.path.abspath(bpy.path.abspath(vol.get(SOURCE_KEY) or vol.filepath))
+
+
+def _fresh_alias(src):
+    """A new path with the current content of ``src`` (hard link, else copy); old aliases removed."""
+    import shutil
+    folder = os.path.join(os.path.dirname(src), RELOAD_DIR)
+    os.makedirs(folder, exist_ok=True)
+    stem, ext = os.path.splitext(os.path.basename(src))
+    in_use = {os.path.abspath(bpy.path.abspath(v.filepath)) for v in bpy.data.volumes}
+    for name in os.listdir(folder):
+        old = os.path.join(folder, name)
+        if name.startswith(stem + ".") and old not in in_use:
+            try:
+                os.remove(old)
+            except OSError:
+                pass
+    # Never a name this session has used: the cache remembers those too.
+    while True:
+        alias = os.path.join(folder, "%s.%d-%d%s" % (stem, os.getpid(), next(_ALIAS_COUNTER), ext))
+        if not os.path.exists(alias):
+            break
+    try:
+        os.link(src, alias)
+    except OSError:
+        shutil.copyfile(src, alias)
+    return alias
+
+
 def reload_canvas(ob, view_layer=None):
     """Reload a rewritten .vdb (TOOLCHAIN): clear filepath, update, set back, load.
 
-    unload()/load() alone keeps the old voxels in Blender 3.4.
-    Updates the pencilvox_* properties from the file's metadata.
+    unload()/load() alone keeps the old voxels in Blender 3.4; in 4.2+ the
+    path itself is cached (FILE_CACHE_KEEPS_PATHS), so the file is read
+    through a fresh alias.  Updates the pencilvox_* properties from the file's
+    metadata.
     """
     vol = ob.data
-    path = vol.filepath
-    abspath = os.path.abspath(bpy.path.abspath(path))
+    path = vol.get(SOURCE_KEY) or vol.filepath
+    abspath = source_path(vol)
     ensure_openvdb_module()
     info = ci.read_canvas_info(abspath)
     view_layer = view_layer or bpy.context.view_layer
     vol.filepath = ""
     view_layer.update()
-    vol.filepath = path
+    if FILE_CACHE_KEEPS_PATHS:
+        alias = _fresh_alias(abspath)
+        vol[SOURCE_KEY] = path
+        vol.filepath = bpy.path.relpath(alias) if path.startswith("//") else alias
+    else:
+        vol.filepath = path
     _load_grids(vol, abspath)
     store_info(vol, info)
     if info.solid_threshold is not None:
