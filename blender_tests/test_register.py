@@ -109,3 +109,26 @@ def test_without_the_solver_bake_is_an_error_report(addon):
     with pytest.raises(RuntimeError, match="_pencilvox"):
         bpy.ops.pencilvox.bake()
     assert "_pencilvox" in bpy.context.scene.pencilvox.bake.status
+
+
+def test_sidebar_render_settings_switch_denoising(addon, standin):
+    """The sidebar's Denoise checkbox (on by default) reaches Cycles through
+    Set Up Render and Render; where Blender has no OIDN it stays off."""
+    from pencilvox import scene_setup, volumes
+    ob, _ = volumes.import_canvas(standin.path)
+    scene = bpy.context.scene
+    s = scene.pencilvox
+    assert s.denoise is True
+    s.samples = 1
+    s.resolution_x = 32
+    assert bpy.ops.pencilvox.setup_render() == {'FINISHED'}
+    assert scene.cycles.use_denoising == scene_setup.oidn_available()
+    s.denoise = False
+    assert bpy.ops.pencilvox.setup_render() == {'FINISHED'}
+    assert not scene.cycles.use_denoising
+    s.denoise = True
+    s.paper_object = ob
+    assert bpy.ops.pencilvox.render() == {'FINISHED'}      # -b: sets up, does not render
+    assert scene.cycles.use_denoising == scene_setup.oidn_available()
+    if scene.cycles.use_denoising:
+        assert scene.cycles.denoising_input_passes == 'RGB_ALBEDO_NORMAL'
