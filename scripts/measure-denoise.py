@@ -171,17 +171,26 @@ def main():
             render(a.work, a.vdb, a.resolution, a.reference_samples, False, 1)]
 
     mask = paper_mask(a.vdb, w, h)
+    if not mask.any():
+        raise SystemExit("the paper mask is empty")
     ys = {k: [luminance(load_linear(p)) for p, _ in v] for k, v in files.items()}
-    # 3.4's path: the raw 8-sample render through core/postfilter.py.
-    sigma = postfilter.sigma_pixels(postfilter.SMOOTH_VOXELS, 2480, 1536, w, h)
+    # 3.4's path: the raw 8-sample render through core/postfilter.py; and the
+    # post-filter on top of the denoiser (what batch_render skips by default).
+    from pencilvox.core import canvas_info
+    ci = canvas_info.read_canvas_info(a.vdb)
+    sigma = postfilter.sigma_pixels(postfilter.SMOOTH_VOXELS, ci.size_x, ci.size_y, w, h)
     if sigma > 0:
-        ys["8 raw + postfilter"] = [postfilter.blur(y[:, :, None], sigma)[:, :, 0]
-                                    for y in ys["8 raw"]]
+        for k in ("8 raw", "8 denoised"):
+            ys[k + " + postfilter"] = [postfilter.blur(y[:, :, None], sigma)[:, :, 0]
+                                       for y in ys[k]]
     print("paper mask: %d of %d pixels (%.1f %%), margin %d px; paper Y mean %.3f"
           % (mask.sum(), mask.size, 100.0 * mask.mean(), MARGIN_PX, ys["64 raw"][0][mask].mean()))
+    ppv = postfilter.pixels_per_voxel(ci.size_x, ci.size_y, w, h)
     if sigma <= 0:
-        print("post-filter: sigma %.2f px at this resolution < %.1f px: a no-op"
-              % (postfilter.SMOOTH_VOXELS * w / 2480.0, postfilter.MIN_SIGMA_PX))
+        print("post-filter: sigma %.2f px at %.2f px per voxel < %.1f px: a no-op here"
+              % (postfilter.SMOOTH_VOXELS * ppv, ppv, postfilter.MIN_SIGMA_PX))
+    else:
+        print("post-filter: sigma %.2f px (%.2f px per voxel)" % (sigma, ppv))
     hp = {k: [highpass(y) for y in v] for k, v in ys.items()}
     ref_key = None if a.no_reference else "%d raw" % a.reference_samples
     ref_grain = hp[ref_key][0][mask].var() if ref_key else None
