@@ -29,6 +29,22 @@ endif()
 
 enable_testing()
 add_subdirectory(native)
+
+# The version lives in project() above and nowhere else: the CLI's --version
+# and the module's __version__ get it as PENCILVOX_VERSION (set on these two
+# files only, so a version bump recompiles two files); the wheel reads it with
+# pyproject.toml's regex, the extension manifest from the wheel build's
+# CMakeCache (scripts/build-extension.sh). bl_info must stay a literal copy:
+# addon/tests/test_extension.py keeps it equal.
+if(TARGET pencilvox)
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/native/cli/main.cpp DIRECTORY native/cli APPEND PROPERTY
+    COMPILE_DEFINITIONS PENCILVOX_VERSION="${PROJECT_VERSION}")
+endif()
+if(TARGET _pencilvox)
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/native/python/module.cpp DIRECTORY native/python APPEND PROPERTY
+    COMPILE_DEFINITIONS PENCILVOX_VERSION="${PROJECT_VERSION}")
+endif()
+
 add_subdirectory(addon)
 
 # Python and Blender tests join the GoogleTest suites under ctest, so one

@@ -12,11 +12,16 @@
 #include "cli/commands.h"
 #include "core/error.h"
 
+// The version is the CMake project's (top-level CMakeLists.txt project()).
+#ifndef PENCILVOX_VERSION
+#error "PENCILVOX_VERSION is not defined: build with the project's CMake"
+#endif
+
 int main(int argc, char** argv) {
   using namespace pencilvox;
   CLI::App app{"Pencilvox: colored pencil drawing on a voxel model of paper"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pencilvox 0.1.0");
+  app.set_version_flag("--version", "pencilvox " PENCILVOX_VERSION);
   cli::GlobalOptions global;
   int threads = 0;
   app.add_option("--threads", threads, "worker threads (0: all cores); results do not depend on it")

@@ -10,9 +10,14 @@
 
 namespace py = pybind11;
 
+// The version is the CMake project's (top-level CMakeLists.txt project()).
+#ifndef PENCILVOX_VERSION
+#error "PENCILVOX_VERSION is not defined: build with the project's CMake"
+#endif
+
 PYBIND11_MODULE(_pencilvox, m) {
   m.doc() = "Pencilvox: colored pencil drawing on a voxel model of paper";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = PENCILVOX_VERSION;
   static py::exception<pencilvox::Cancelled> cancelled(m, "Cancelled");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
