@@ -13,3 +13,16 @@ if(TARGET _pencilvox)
     COMMENT "Packing the Blender add-on")
   add_custom_target(addon_zip ALL DEPENDS ${PENCILVOX_ADDON_ZIP})
 endif()
+
+# `ninja extension_zip`: the Blender 4.2+ extension with the module as a
+# bundled wheel, build/pencilvox-extension.zip (scripts/build-extension.sh,
+# which scripts/build.sh runs after this build; not part of ALL). Not defined
+# inside the wheel's own configure (SKBUILD).
+if(TARGET _pencilvox AND NOT SKBUILD)
+  add_custom_target(extension_zip
+    COMMAND ${CMAKE_COMMAND} -E env PENCILVOX_EXTENSION_ZIP=${PROJECT_BINARY_DIR}/pencilvox-extension.zip
+            bash ${PROJECT_SOURCE_DIR}/scripts/build-extension.sh
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    USES_TERMINAL
+    COMMENT "Building the Blender extension (wheel in build/wheel, zip)")
+endif()

@@ -14,3 +14,9 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     -DPython3_EXECUTABLE=/usr/bin/python3 "$@"
 fi
 cmake --build "$BUILD_DIR" --parallel "$(nproc)"
+# The Blender 4.2+ extension, build/pencilvox-extension.zip (its wheel builds
+# in build/wheel; scripts/build-extension.sh): with the default BUILD_DIR
+# only. PENCILVOX_EXTENSION=0 skips it, =1 forces it.
+if [ "${PENCILVOX_EXTENSION:-$([ "$BUILD_DIR" = build ] && echo 1 || echo 0)}" = 1 ]; then
+  bash scripts/build-extension.sh
+fi

@@ -28,14 +28,19 @@ _NATIVE_OVERRIDE = {"module": None}
 
 
 def native():
-    """The native _pencilvox module: the one shipped inside the package, else
-    one set with ``set_native()`` (tests, development), or None."""
+    """The native _pencilvox module, or None: one set with ``set_native()``
+    (tests, development), else the one shipped inside the package (the legacy
+    add-on zip), else the top-level one that Blender 4.2+ installed from the
+    extension's bundled wheel into its extension site-packages."""
     if _NATIVE_OVERRIDE["module"] is not None:
         return _NATIVE_OVERRIDE["module"]
     try:
         from . import _pencilvox
     except ImportError:
-        return None
+        try:
+            import _pencilvox
+        except ImportError:
+            return None
     return _pencilvox
 
 

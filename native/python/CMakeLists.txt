@@ -16,3 +16,11 @@ target_link_libraries(_pencilvox PRIVATE pencilvox_io)
 # OpenVDB inside a module with hidden visibility crashes in
 # openvdb::initialize() (TOOLCHAIN.md).
 set_target_properties(_pencilvox PROPERTIES CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF)
+
+# The wheel (pyproject.toml, scikit-build-core, scripts/build-extension.sh):
+# the module at the wheel's top level, so `import _pencilvox` finds it in
+# Blender's extension site-packages. Only scikit-build-core's configure
+# defines SKBUILD: the normal build has no install rule.
+if(SKBUILD)
+  install(TARGETS _pencilvox LIBRARY DESTINATION . COMPONENT python_module)
+endif()
