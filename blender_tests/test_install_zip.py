@@ -12,6 +12,14 @@ import pytest
 
 from conftest import ADDON_PARENT, REPO
 
+# 3.4's legacy add-on zip.  From 4.2 add-ons are extensions and the legacy zip
+# with a native module is superseded by the extension (its bundled wheel);
+# PyPI's bpy module also has no Blender binary for the batch child below.
+pytestmark = pytest.mark.skipif(
+    bpy.app.version >= (4, 2, 0),
+    reason="Blender %s: the legacy add-on zip is superseded by the extension from 4.2 on"
+           % bpy.app.version_string)
+
 
 def _make_zip_module():
     spec = importlib.util.spec_from_file_location(
