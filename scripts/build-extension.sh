@@ -94,4 +94,4 @@ fi
 # 4. The extension zip.
 /usr/bin/python3 scripts/make_addon_zip.py --extension --addon addon/pencilvox \
   --manifest addon/blender_manifest.toml.in --version "$version" --wheel "$repaired" -o "$OUT"
-say "$OUT: $(du -m "$OUT" | cut -f1) MB (wheel $(du -m "$repaired" | cut -f1) MB packed), $((SECONDS - start)) s in all"
+say "$OUT: $(du -m "$OUT" | cut -f1) MiB (the wheel $(du -m "$repaired" | cut -f1) MiB), $((SECONDS - start)) s in all"
