@@ -67,10 +67,17 @@ class PENCILVOX_OT_new_drawing(bpy.types.Operator):
 
     def invoke(self, context, event):
         result = self.execute(context)
-        frame_sheet(context)
-        bpy.ops.object.mode_set(mode=gp.PAINT_MODE)
-        use_tool(context, "pencil")
+        enter_draw_mode(context)
         return result
+
+
+def enter_draw_mode(context):
+    """What Draw on the Sheet does after creating the drawing (its invoke; in
+    background mode Blender calls execute() only): the view on the sheet,
+    Grease Pencil's draw mode, the Pencil tool."""
+    frame_sheet(context)
+    bpy.ops.object.mode_set(mode=gp.PAINT_MODE)
+    use_tool(context, "pencil")
 
 
 def use_tool(context, tool):
@@ -256,6 +263,32 @@ class PENCILVOX_OT_clear_imported(bpy.types.Operator):
         return {'FINISHED'}
 
 
+class PENCILVOX_OT_clear_strokes(bpy.types.Operator):
+    """Remove every stroke of the Pencil, Water and Eraser layers: the next bake draws the blank sheet (and the imported document's operations, if any)"""
+    bl_idname = "pencilvox.clear_strokes"
+    bl_label = "Clear Strokes"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return drawing.find_drawing(context.scene) is not None
+
+    def invoke(self, context, event):
+        return context.window_manager.invoke_confirm(self, event)
+
+    def execute(self, context):
+        ob = drawing.find_drawing(context.scene)
+        n = sum(drawing.stroke_counts(ob).values())
+        for tool in gs.TOOLS:
+            layer = gp.get_layer(ob.data, gs.LAYER_NAMES[tool])
+            if layer is not None:
+                gp.clear_strokes(layer)
+        drawing.update_order_log(ob)
+        ob.data.update_tag()
+        self.report({'INFO'}, "Cleared %d strokes" % n)
+        return {'FINISHED'}
+
+
 def menu_import(self, context):
     self.layout.operator(PENCILVOX_OT_import_document.bl_idname, text="Pencilvox drawing (.json)")
 
@@ -266,4 +299,4 @@ def menu_export(self, context):
 
 CLASSES = [PENCILVOX_OT_new_drawing, PENCILVOX_OT_use_tool, PENCILVOX_OT_pencil_add,
            PENCILVOX_OT_pencil_remove, PENCILVOX_OT_import_document, PENCILVOX_OT_export_document,
-           PENCILVOX_OT_clear_imported]
+           PENCILVOX_OT_clear_imported, PENCILVOX_OT_clear_strokes]

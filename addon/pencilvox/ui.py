@@ -61,7 +61,9 @@ class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
                              depress=active == gs.LAYER_NAMES[tool]).tool = tool
             counts = drawing.stroke_counts(ob)
             total = sum(counts.values())
-            layout.label(text="%d strokes, %d baked" % (total, s.bake.baked_operations), icon='STROKE')
+            row = layout.row()
+            row.label(text="%d strokes, %d baked" % (total, s.bake.baked_operations), icon='STROKE')
+            row.operator("pencilvox.clear_strokes", text="", icon='TRASH')
             if s.bake.base_document:
                 row = layout.row()
                 row.label(text="Imported strokes come first", icon='IMPORT')

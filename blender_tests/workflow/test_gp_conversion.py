@@ -135,3 +135,59 @@ def test_old_strokes_keep_the_settings_they_were_baked_with(sheet, pv):
     add_stroke(sheet, "eraser", [(40, 20), (50, 25)])
     ops = _ops(sheet)["operations"]
     assert [o["softness"] for o in ops] == [0.2, 0.9]
+
+
+def test_new_drawing_enters_draw_mode_with_the_active_pencil(addon, tmp_path):
+    """The sidebar's Draw on the Sheet: this Blender's Grease Pencil draw mode,
+    on the Pencil layer, with the active palette pencil's material and strokes
+    placed on the sheet's plane.  (Background mode runs an operator's
+    execute() only, so the test calls what its invoke adds; the real UI test,
+    ctest blender_ui, clicks the button in 3.4.)"""
+    from pencilvox import drawing, drawing_ops
+    scene = bpy.context.scene
+    scene.pencilvox.sheet.size_x, scene.pencilvox.sheet.size_y = 96, 64
+    assert bpy.ops.pencilvox.new_drawing() == {'FINISHED'}
+    drawing_ops.enter_draw_mode(bpy.context)
+    ob = drawing.find_drawing(scene)
+    try:
+        assert ob.type == ('GREASEPENCIL' if GPV3 else 'GPENCIL')
+        assert ob.mode == ('PAINT_GREASE_PENCIL' if GPV3 else 'PAINT_GPENCIL')
+        active = ob.data.layers.active
+        assert (active.name if GPV3 else active.info) == "Pencil"
+        s = scene.pencilvox
+        assert ob.active_material.name == "PV " + s.pencils[s.active_pencil].name
+        assert ob.active_material.is_grease_pencil and not ob.active_material.grease_pencil.show_fill
+        assert [m.name for m in ob.data.materials if m.name.startswith("PV ")][:3] == \
+            ["PV Sheet outline", "PV Water", "PV Eraser"]
+        ts = scene.tool_settings
+        assert ts.gpencil_stroke_placement_view3d == 'ORIGIN'
+        assert ts.gpencil_sculpt.lock_axis == 'AXIS_Z'
+        assert bpy.ops.pencilvox.use_tool(tool="water") == {'FINISHED'}
+        active = ob.data.layers.active
+        assert (active.name if GPV3 else active.info) == "Water"
+        assert ob.active_material.name == "PV Water"
+    finally:
+        bpy.ops.object.mode_set(mode='OBJECT')
+
+
+def test_clear_strokes_then_bake_gives_the_blank_sheet(sheet, pv):
+    from pencilvox import bake, drawing
+    from pencilvox.core import bake_job
+    import numpy as np
+    import os
+    add_stroke(sheet, "pencil", [(10, 10), (80, 12)], [0.9, 0.9], material=red_material())
+    add_stroke(sheet, "water", [(10, 10), (80, 12)], [0.5, 0.5], line_width=12)
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    path = os.path.join(bake.cache_dir(sheet), "canvas.vdb")
+    assert (bake_job.cached_canvas(path) or pv.read_vdb(path)).pigment().sum() > 0
+    assert bpy.ops.pencilvox.clear_strokes() == {'FINISHED'}
+    ob = drawing.find_drawing(sheet)
+    assert drawing.stroke_counts(ob) == {"pencil": 0, "water": 0, "eraser": 0}
+    assert _ops(sheet)["operations"] == []
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}
+    canvas = bake_job.cached_canvas(path) or pv.read_vdb(path)
+    assert float(np.asarray(canvas.pigment()).sum()) == 0.0
+    # the outline stays
+    outline = ob.data.layers["Sheet"]
+    n = len(outline.frames[0].drawing.strokes) if GPV3 else len(outline.frames[0].strokes)
+    assert n == 1

@@ -18,6 +18,7 @@ The interface, each function in both modules:
     stroke_count(layer)         strokes of the layer's current frame
     read_strokes(ob, layer)     [RawStroke] of that frame
     write_strokes(ob, layer, strokes, clear=False)   [NewStroke] appended
+    clear_strokes(layer)        removes the strokes of the layer's current frame
     ensure_frame(layer, number) the frame strokes are drawn on
 """
 import bpy

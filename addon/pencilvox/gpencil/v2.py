@@ -89,10 +89,16 @@ def read_strokes(ob, layer):
     return out
 
 
-def write_strokes(ob, layer, strokes, clear=False):
-    frame = ensure_frame(layer, bpy.context.scene.frame_current)
-    if clear:
+def clear_strokes(layer):
+    frame = _current_frame(layer)
+    if frame is not None:
         frame.clear()
+
+
+def write_strokes(ob, layer, strokes, clear=False):
+    if clear:
+        clear_strokes(layer)
+    frame = ensure_frame(layer, bpy.context.scene.frame_current)
     px = ob.data.pixel_factor / 1000.0 * gs.xy_scale(layer_matrix(ob, layer))
     for s in strokes:
         if not len(s.co):

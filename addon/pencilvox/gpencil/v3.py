@@ -158,11 +158,16 @@ def _set_tail(attr, key, width, old_size, values, dtype):
     attr.data.foreach_set(key, a)
 
 
-def write_strokes(ob, layer, strokes, clear=False):
-    frame = ensure_frame(layer, bpy.context.scene.frame_current)
-    d = frame.drawing
-    if clear and len(d.strokes):
+def clear_strokes(layer):
+    d = _drawing(layer)
+    if d is not None and len(d.strokes):
         d.remove_strokes()
+
+
+def write_strokes(ob, layer, strokes, clear=False):
+    if clear:
+        clear_strokes(layer)
+    d = ensure_frame(layer, bpy.context.scene.frame_current).drawing
     strokes = [s for s in strokes if len(s.co)]
     if not strokes:
         return
