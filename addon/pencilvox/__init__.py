@@ -96,6 +96,7 @@ if bpy is not None:
              (lambda: bpy.types.TOPBAR_MT_file_export, drawing_ops.menu_export))
 
     def register():
+        volumes.ensure_openvdb_module()     # canvas files are read with OpenVDB's Python module
         for cls in classes:
             bpy.utils.register_class(cls)
         bpy.types.Scene.pencilvox = bpy.props.PointerProperty(type=properties.PencilvoxSettings)

@@ -86,7 +86,8 @@ def pigment_material(name, voxel_size_m, strength=1.0):
     from .core import optics
     mat = bpy.data.materials.new(name + " Pencilvox Pigment")
     mat["pencilvox_material"] = 1
-    mat.use_nodes = True
+    if bpy.app.version < (5, 0, 0):     # always on from 5.0 (use_nodes deprecated)
+        mat.use_nodes = True
     nodes, links = mat.node_tree.nodes, mat.node_tree.links
     nodes.clear()
     out = nodes.new("ShaderNodeOutputMaterial")
@@ -464,7 +465,8 @@ def update_sheet(context, img):
     mat = bpy.data.materials.get(SHEET_OBJECT)
     if mat is None:
         mat = bpy.data.materials.new(SHEET_OBJECT)
-        mat.use_nodes = True
+        if bpy.app.version < (5, 0, 0):     # always on from 5.0 (use_nodes deprecated)
+            mat.use_nodes = True
         nodes = mat.node_tree.nodes
         tex = nodes.new("ShaderNodeTexImage")
         tex.name = "pv_preview"

@@ -178,12 +178,18 @@ class PencilvoxEraserTool(bpy.types.PropertyGroup):
         return {k: getattr(self, k) for k in _T["eraser"]}
 
 
+# A path property that holds a //-relative path says so from Blender 4.5 on
+# (else 4.5 warns on every "//..." it is given); older Blenders lack the flag.
+RELATIVE_PATH = {'PATH_SUPPORTS_BLEND_RELATIVE'} if bpy.app.version >= (4, 5, 0) else set()
+
+
 class PencilvoxBakeState(bpy.types.PropertyGroup):
     is_baking: bpy.props.BoolProperty(name="Baking", default=False, options={'SKIP_SAVE'})
     progress: bpy.props.FloatProperty(name="Progress", subtype='PERCENTAGE', min=0.0, max=100.0,
                                       default=0.0, options={'SKIP_SAVE'})
     status: bpy.props.StringProperty(name="Status", default="")
     cache_dir: bpy.props.StringProperty(name="Canvas cache", subtype='DIR_PATH', default="",
+                                        options=RELATIVE_PATH,
                                         description="Folder of the last bake's canvas.vdb and pigment.vdb")
     baked_document: bpy.props.StringProperty(
         name="Baked document", default="",
