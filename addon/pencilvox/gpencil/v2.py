@@ -9,6 +9,7 @@ import bpy
 import numpy as np
 
 from ..core import gp_strokes as gs
+from .layers import active_layer, get_layer, new_layer, remove_layer, set_active_layer  # noqa: F401
 from .types import RawStroke
 
 VERSION = "v2"
@@ -29,28 +30,8 @@ def setup_data(gpd, pixel_factor):
     gpd.pixel_factor = pixel_factor
 
 
-def get_layer(gpd, name):
-    return gpd.layers.get(name)
-
-
-def new_layer(gpd, name):
-    return gpd.layers.new(name, set_active=False)
-
-
-def remove_layer(gpd, layer):
-    gpd.layers.remove(layer)
-
-
 def layer_name(layer):
     return layer.info
-
-
-def active_layer(gpd):
-    return gpd.layers.active
-
-
-def set_active_layer(gpd, layer):
-    gpd.layers.active = layer
 
 
 def layer_matrix(ob, layer):

@@ -19,6 +19,7 @@ import bpy
 import numpy as np
 
 from ..core import gp_strokes as gs
+from .layers import active_layer, get_layer, new_layer, remove_layer, set_active_layer  # noqa: F401
 from .types import RawStroke
 
 VERSION = "v3"
@@ -50,28 +51,8 @@ def setup_data(gpd, pixel_factor):
     """v3 thickness is a radius in object units: nothing to set."""
 
 
-def get_layer(gpd, name):
-    return gpd.layers.get(name)
-
-
-def new_layer(gpd, name):
-    return gpd.layers.new(name, set_active=False)
-
-
-def remove_layer(gpd, layer):
-    gpd.layers.remove(layer)
-
-
 def layer_name(layer):
     return layer.name
-
-
-def active_layer(gpd):
-    return gpd.layers.active
-
-
-def set_active_layer(gpd, layer):
-    gpd.layers.active = layer
 
 
 def layer_matrix(ob, layer):
