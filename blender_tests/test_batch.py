@@ -133,7 +133,7 @@ def test_cli_render_with_this_blender(request, canvas, tmp_path):
     blender = bpy.app.binary_path or sys.executable
     out = tmp_path / "cli.png"
     p = subprocess.run([cli, "render", canvas.path, "-o", str(out), "--blender", blender,
-                        "--samples", "1", "--resolution", "32", "--seed", "2"],
+                        "--samples", "1", "--resolution", "32x24", "--seed", "2"],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     assert out.is_file() and "rendered in" in p.stdout

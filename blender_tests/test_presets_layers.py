@@ -102,19 +102,23 @@ def test_batch_layers_write_a_multilayer_exr(blender_binary, standin, tmp_path):
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     assert "layers Scene/Paper/Pigment" in p.stdout
     head = open(out, "rb").read(1 << 16)
+    # 5.0 names the passes' channels by their full names (measured).
+    vdir, vind = (b"Volume Direct", b"Volume Indirect") if bpy.app.version >= (5, 0, 0) \
+        else (b"VolumeDir", b"VolumeInd")
     for channel in (b"Paper.Combined.R", b"Pigment.Combined.A", b"Scene.Combined.G",
-                    b"Paper.VolumeDir.R", b"Pigment.VolumeInd.B"):
+                    b"Paper." + vdir + b".R", b"Pigment." + vind + b".B", b"Composite.Combined.R"):
         assert channel in head, channel
 
 
 def test_composite_is_pigment_over_paper_over_scene(standin, tmp_path):
     """The compositor's tree in this Blender's API (5.0: a node group, no Composite node),
-    rendered: the composite shows the sheet and the desk, not a black or empty image."""
+    rendered: Pigment over Paper over Scene looks like the scene rendered whole."""
     from pencilvox import scene_setup
     ob, _ = _import(standin.path)
     scene = bpy.context.scene
-    scene_setup.apply_preset(scene, ob, preset="desk", samples=1, resolution=(48, 36),
+    scene_setup.apply_preset(scene, ob, preset="desk", samples=4, resolution=(48, 36),
                              volume_bounces=2, denoise=False)
+    whole = luminance(load_image_rgb(render_to(str(tmp_path / "whole.png"))))
     scene_setup.setup_layers(scene, ob)
     nt = scene_setup.setup_composite(scene)
     if bpy.app.version >= (5, 0, 0):
@@ -130,8 +134,9 @@ def test_composite_is_pigment_over_paper_over_scene(standin, tmp_path):
     fg = [l.from_node for s in last.inputs for l in s.links if l.from_node.bl_idname ==
           "CompositorNodeRLayers"]
     assert [n.layer for n in fg] == ["Pigment"]
-    rgb = load_image_rgb(render_to(str(tmp_path / "comp.png")))
-    lum = luminance(rgb)
-    centre, corner = lum[14:22, 18:30].mean(), lum[:4, :6].mean()
-    print("composite: centre %.3f, corner %.3f" % (centre, corner))
-    assert centre > 0.3 and corner > 0.05 and centre > corner   # paper over the desk
+    comp = luminance(load_image_rgb(render_to(str(tmp_path / "comp.png"))))
+    blocks = lambda a: a.reshape(6, 6, 8, 6).mean(axis=(1, 3)).ravel()   # 8 x 6 blocks of 6 x 6 px
+    corr = float(np.corrcoef(blocks(whole), blocks(comp))[0, 1])
+    print("composite: mean %.3f vs whole %.3f, block correlation %.3f"
+          % (comp.mean(), whole.mean(), corr))
+    assert abs(comp.mean() - whole.mean()) < 0.08 and corr > 0.8, (comp.mean(), whole.mean(), corr)

@@ -293,4 +293,8 @@ def test_denoised_scan_keeps_the_texture_and_loses_the_noise(canvas, tmp_path):
     (n_raw, t_raw, m_raw), (n_dn, t_dn, m_dn) = stats[False], stats[True]
     assert n_dn < 0.5 * n_raw, stats
     assert t_dn > 0.02 and t_dn > 0.5 * t_raw, stats
-    assert abs(m_dn - m_raw) < 0.03, stats          # the denoiser keeps the exposure
+    # The exposure is kept: the sRGB mean of a noisy render is lower (a concave
+    # transfer function, and fireflies clip at 1), so the denoised one reads a
+    # little brighter here (measured 0.970 vs 0.926); in linear light the
+    # paper means agree (pumpkin, scripts/measure-denoise.py: 1.011 vs 1.009).
+    assert -0.01 < m_dn - m_raw < 0.07, stats

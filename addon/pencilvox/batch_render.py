@@ -244,6 +244,10 @@ def run(a):
 
 
 def _set_format(settings, fmt, depth=None):
+    if hasattr(settings, "media_type"):
+        # 5.0: the formats are grouped by media type; OPEN_EXR_MULTILAYER is
+        # offered only under MULTI_LAYER_IMAGE, the others under IMAGE.
+        settings.media_type = 'MULTI_LAYER_IMAGE' if fmt == "OPEN_EXR_MULTILAYER" else 'IMAGE'
     settings.file_format = fmt
     if fmt in ("OPEN_EXR", "OPEN_EXR_MULTILAYER"):
         settings.color_depth = depth or "16"

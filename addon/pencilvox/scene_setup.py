@@ -180,6 +180,12 @@ def setup_cycles(scene, samples=16, resolution=None, info=None, seed=0,
     cy.caustics_reflective = False
     cy.caustics_refractive = False
     cy.volume_step_rate = float(step_rate)   # times the material's rate (core/transfer.py)
+    if hasattr(cy, "volume_biased"):
+        # 5.0 renders volumes unbiased (null scattering) by default, ignoring the
+        # step rate.  Measured on solver paper (small, 128 x 96, 8 samples):
+        # unbiased 0.81 sRGB in 14.5 s, biased ray marching 0.93 in 2.2 s; 3.4
+        # and 4.5 march (0.90-0.93), and the paper looks are calibrated on that.
+        cy.volume_biased = True
     cy.volume_max_steps = 1024
     r = scene.render
     if resolution is not None:
