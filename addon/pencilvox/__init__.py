@@ -73,6 +73,9 @@ if bpy is not None:
         bake_job.forget_canvas()
         for scene in bpy.data.scenes:
             try:
+                n = drawing.restore_legacy_strokes(scene)
+                if n:
+                    print("Pencilvox: %d Grease Pencil strokes of %s brought from v2 to v3" % (n, scene.name))
                 if bake.canvas_missing(scene):
                     scene.pencilvox.bake.status = "Canvas cache missing: press Rebuild Canvas"
             except AttributeError:

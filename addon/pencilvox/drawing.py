@@ -21,6 +21,7 @@ from .core import drawing_doc as dd
 from .core import gp_strokes as gs
 from .gpencil import NewStroke
 from .gpencil import api as gp
+from .gpencil import legacy
 
 DRAWING_NAME = "Pencilvox Drawing"
 MATERIAL_PREFIX = "PV "
@@ -185,6 +186,8 @@ def create_drawing(context):
         gpd = gp.new_data(DRAWING_NAME)
         ob = bpy.data.objects.new(DRAWING_NAME, gpd)
         ob["pencilvox_drawing"] = True
+        if gp.VERSION == "v3":
+            ob[legacy.MARK] = True      # nothing to restore (gpencil/legacy.py)
         scene.collection.objects.link(ob)
     gpd = ob.data
     gp.setup_data(gpd, pixel_factor)
@@ -242,6 +245,20 @@ def read_strokes(ob, palette):
             out.append(gs.StrokeIn(tool, st.co, st.pressure, st.line_width, st.line_change,
                                    st.pixel_factor, m, pencil))
     return layers, foreign
+
+
+def restore_legacy_strokes(scene):
+    """A drawing made in Grease Pencil v2 (Blender 3.4), opened in v3: its
+    strokes' widths and pressures as they were (gpencil/legacy.py)."""
+    ob = find_drawing(scene)
+    if gp.VERSION != "v3" or ob is None or ob.get(legacy.MARK):
+        return 0
+    for view_layer in scene.view_layers:    # at load_post matrix_world is not evaluated yet
+        view_layer.update()
+    vs = voxel_size_m(scene)
+    sheet = gs.Sheet(vs, gs.inverse(sheet_matrix(scene)))
+    return legacy.restore(ob, scene, sheet, vs, scene.pencilvox.bake.ledger,
+                          lambda layer: matrix_tuple(gp.layer_matrix(ob, layer)))
 
 
 def update_order_log(ob):

@@ -87,7 +87,7 @@ def stroke_count(layer):
     return len(d.strokes) if d is not None else 0
 
 
-def _get(attributes, name, key, size, width, default, dtype=np.float32):
+def attribute_values(attributes, name, key, size, width, default, dtype=np.float32):
     """An attribute's values, or ``default`` where the drawing lacks it."""
     a = np.full(size * width, default, dtype)
     attr = attributes.get(name)
@@ -103,10 +103,10 @@ def read_strokes(ob, layer):
     offsets = np.zeros(len(d.curve_offsets), np.int32)
     d.curve_offsets.foreach_get("value", offsets)
     n = int(offsets[-1])
-    pos = _get(d.attributes, "position", "vector", n, 3, 0.0).reshape(-1, 3)
-    radius = _get(d.attributes, "radius", "value", n, 1, DEFAULT_RADIUS)
-    opacity = _get(d.attributes, "opacity", "value", n, 1, DEFAULT_OPACITY)
-    mats = _get(d.attributes, "material_index", "value", len(offsets) - 1, 1, 0, np.int32)
+    pos = attribute_values(d.attributes, "position", "vector", n, 3, 0.0).reshape(-1, 3)
+    radius = attribute_values(d.attributes, "radius", "value", n, 1, DEFAULT_RADIUS)
+    opacity = attribute_values(d.attributes, "opacity", "value", n, 1, DEFAULT_OPACITY)
+    mats = attribute_values(d.attributes, "material_index", "value", len(offsets) - 1, 1, 0, np.int32)
     offset = float(layer.radius_offset)
     out = []
     for i in range(len(offsets) - 1):
@@ -119,7 +119,7 @@ def read_strokes(ob, layer):
     return out
 
 
-def _attribute(d, name, data_type, domain, default, old_size, width):
+def ensure_attribute(d, name, data_type, domain, default, old_size, width):
     """The attribute ``name``, created with Blender's default for existing elements."""
     attr = d.attributes.get(name)
     if attr is None:
@@ -156,8 +156,8 @@ def write_strokes(ob, layer, strokes, clear=False):
     old_points = len(d.attributes["position"].data) if old_curves else 0
     scale = gs.xy_scale(layer_matrix(ob, layer))
     for name, (data_type, _key, default) in _POINT_ATTRIBUTES.items():
-        _attribute(d, name, data_type, 'POINT', default, old_points, 3 if name == "position" else 1)
-    _attribute(d, "material_index", 'INT', 'CURVE', 0, old_curves, 1)
+        ensure_attribute(d, name, data_type, 'POINT', default, old_points, 3 if name == "position" else 1)
+    ensure_attribute(d, "material_index", 'INT', 'CURVE', 0, old_curves, 1)
     d.add_strokes([len(s.co) for s in strokes])
     radius = [s.width_m / 2.0 / scale if scale > 0 else DEFAULT_RADIUS for s in strokes]
     _set_tail(d.attributes["position"], "vector", 3, old_points,
