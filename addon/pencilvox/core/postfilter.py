@@ -16,6 +16,13 @@ removes mostly noise: on the sheet above it cut the noise from 0.078 to
 0.021 and the relief's std from 0.113 to 0.101.  At one pixel per voxel or
 less (the default resolution) sigma is <= 0.5 px and the filter hardly
 changes anything; ``--smooth 0`` turns it off.
+
+With a denoiser.  Where Blender has OpenImageDenoise (4.5, 5.0) batch renders
+are denoised and skip this filter unless ``--smooth`` is given: OIDN already
+removes the noise (measured on the pumpkin at 800 x 600, 8 samples: paper
+noise 0.29 raw, 0.012 denoised, in linear luminance), so a blur on top only
+takes more of the relief; and at one pixel per voxel or less it is a no-op
+anyway (sigma < MIN_SIGMA_PX; 0.16 px for the pumpkin at 800 x 600).
 """
 SMOOTH_VOXELS = 0.5
 MIN_SIGMA_PX = 0.3      # below this the kernel is a delta: skip the filter
