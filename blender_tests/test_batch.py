@@ -83,6 +83,8 @@ def test_batch_render_reconstruction_filter(blender_binary, canvas, tmp_path):
     (["--vdb", "{vdb}", "-o", "{tmp}/x.bmp"], "--output must end"),
     (["--vdb", "{junk}", "-o", "{tmp}/x.png"], "cannot read"),
     (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--smooth", "-1"], "--smooth must be"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--denoise-prefilter", "SOFT"], "invalid choice"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--seed", "one"], "--seed"),
 ])
 def test_batch_render_errors(blender_binary, canvas, tmp_path, args, message):
     junk = tmp_path / "junk.vdb"
