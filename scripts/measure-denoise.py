@@ -151,6 +151,9 @@ def main():
     ap.add_argument("--prefilter", default="ACCURATE", choices=("ACCURATE", "FAST", "NONE"),
                     help="OIDN prefilter of the denoised renders")
     ap.add_argument("--reference-samples", type=int, default=256)
+    ap.add_argument("--tuning", action="store_true",
+                    help="also seed-1 denoised renders with the other prefilters and at 32 "
+                         "samples (grain only: one seed each)")
     ap.add_argument("--no-reference", action="store_true",
                     help="skip the 256-sample reference (grain from the 64-sample covariance)")
     a = ap.parse_args(sys.argv[1:])
@@ -169,6 +172,12 @@ def main():
     if not a.no_reference:
         files["%d raw" % a.reference_samples] = [
             render(a.work, a.vdb, a.resolution, a.reference_samples, False, 1)]
+
+    if a.tuning:
+        for pf in ("FAST", "NONE"):
+            if pf != a.prefilter:
+                files["8 denoised %s" % pf] = [render(a.work, a.vdb, a.resolution, 8, True, 1, pf)]
+        files["32 denoised"] = [render(a.work, a.vdb, a.resolution, 32, True, 1, a.prefilter)]
 
     mask = paper_mask(a.vdb, w, h)
     if not mask.any():
