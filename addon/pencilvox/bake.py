@@ -108,17 +108,13 @@ def pigment_material(name, voxel_size_m, strength=1.0):
     return mat
 
 
-def _reload(ob, path, info, view_layer):
+def _reload(ob, path, view_layer):
+    """Show the rewritten ``path`` in ``ob`` (volumes.reload_canvas: in 4.2+
+    through a fresh alias, since Blender caches a .vdb by its path)."""
     vol = ob.data
-    vol.filepath = ""
-    view_layer.update()
+    vol.pop(volumes.SOURCE_KEY, None)
     vol.filepath = _path_for_blend(path)
-    if not vol.grids.load():
-        raise volumes.VolumeLoadError("Blender could not load %s: %s"
-                                      % (path, vol.grids.error_message or "unknown error"))
-    if cycles_workaround.max_offset_voxels(vol.name, info.voxel_size_m, info.active_dims) > \
-            cycles_workaround.DEFAULT_TOLERANCE_VOXELS:
-        vol.name = volumes.volume_data_name(vol.name, info, exclude=vol)
+    volumes.reload_canvas(ob, view_layer)
 
 
 def _volume_object(scene, name, path, info, material):
@@ -148,8 +144,8 @@ def update_volumes(context, cache, paper_rewritten=True):
         paper["pencilvox_canvas"] = True
         s.paper_object = paper
         volumes._load_grids(paper.data, canvas_path)
-    elif paper_rewritten or bpy.path.abspath(paper.data.filepath) != canvas_path:
-        _reload(paper, canvas_path, info, view_layer)
+    elif paper_rewritten or volumes.source_path(paper.data) != os.path.abspath(canvas_path):
+        _reload(paper, canvas_path, view_layer)
         for mat in paper.data.materials:
             if mat is not None and mat.node_tree is not None:
                 node = mat.node_tree.nodes.get(shading.NODE_PREFIX + "inv_voxel_size")
@@ -164,7 +160,7 @@ def update_volumes(context, cache, paper_rewritten=True):
         s.pigment_object = pig
         volumes._load_grids(pig.data, pigment_path)
     else:
-        _reload(pig, pigment_path, info, view_layer)
+        _reload(pig, pigment_path, view_layer)
     view_layer.update()
     return paper, pig
 

@@ -244,3 +244,24 @@ def test_cycles_renders_the_two_volumes(sheet, pv, tmp_path):
     bare = px[45:60, 15:80, :3].mean(axis=(0, 1))
     assert bare.min() > 0.5, bare
     assert drawn[0] > drawn[1] + 0.2 and drawn[1] < bare[1] - 0.3, (drawn, bare)
+
+
+def test_rebake_shows_the_new_pigment_in_blender(sheet, pv):
+    """The pigment volume Blender shows follows each bake (Blender 4.2+ caches
+    a .vdb by path: the same path reloaded gives the old grids)."""
+    from mathutils import Vector
+    s = sheet.pencilvox
+    add_stroke(sheet, "pencil", [(6, 8), (40, 9)], [0.9, 0.9], material=red_material())
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}, s.bake.status
+    bpy.context.view_layer.update()
+
+    def top_y():
+        ob = s.pigment_object.evaluated_get(bpy.context.evaluated_depsgraph_get())
+        return max((ob.matrix_world @ Vector(c)).y for c in ob.bound_box)
+
+    before = top_y()
+    add_stroke(sheet, "pencil", [(6, 50), (40, 52)], [0.9, 0.9], material=red_material())
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}, s.bake.status
+    bpy.context.view_layer.update()
+    vs = s.sheet.voxel_size_mm / 1000.0
+    assert before < 20 * vs < 48 * vs < top_y(), (before / vs, top_y() / vs)
