@@ -127,13 +127,18 @@ def _ldd_lines(so):
     return [l.strip() for l in proc.stdout.splitlines() if l.strip()]
 
 
-def test_wheel_module_needs_nothing_outside_the_wheel_but_the_policys(tmp_path):
+def _unpacked_wheel(tmp_path, folder):
+    """The extension zip's wheel, unpacked into tmp_path / folder."""
     with zipfile.ZipFile(extension_zip()) as z:
         wheel = [n for n in z.namelist() if n.startswith("wheels/")][0]
         z.extract(wheel, tmp_path)
-    unpacked = tmp_path / "unpacked"
     with zipfile.ZipFile(tmp_path / wheel) as w:
-        w.extractall(unpacked)
+        w.extractall(tmp_path / folder)
+    return tmp_path / folder
+
+
+def test_wheel_module_needs_nothing_outside_the_wheel_but_the_policys(tmp_path):
+    unpacked = _unpacked_wheel(tmp_path, "unpacked")
     mods = [f for f in os.listdir(unpacked) if f.startswith("_pencilvox") and f.endswith(".so")]
     assert len(mods) == 1, os.listdir(unpacked)
     libs = unpacked / "pencilvox_native.libs"
@@ -168,12 +173,7 @@ def test_wheel_module_needs_nothing_outside_the_wheel_but_the_policys(tmp_path):
 def test_wheel_module_imports_from_the_wheel(tmp_path):
     """The unpacked wheel's module imports in a plain /usr/bin/python3 and
     reports the CMake version, with its libraries from pencilvox_native.libs."""
-    with zipfile.ZipFile(extension_zip()) as z:
-        wheel = [n for n in z.namelist() if n.startswith("wheels/")][0]
-        z.extract(wheel, tmp_path)
-    site = tmp_path / "site"
-    with zipfile.ZipFile(tmp_path / wheel) as w:
-        w.extractall(site)
+    site = _unpacked_wheel(tmp_path, "site")
     code = ("import _pencilvox, sys; print(_pencilvox.__file__); print(_pencilvox.__version__); "
             "print('\\n'.join(sorted({l.split()[-1] for l in open('/proc/self/maps') if '.so' in l})))")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "LD_LIBRARY_PATH")}
