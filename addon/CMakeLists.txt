@@ -4,7 +4,8 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 if(TARGET _pencilvox)
   set(PENCILVOX_ADDON_ZIP ${PROJECT_BINARY_DIR}/pencilvox-addon.zip)
-  file(GLOB_RECURSE PENCILVOX_ADDON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pencilvox/*.py)
+  file(GLOB_RECURSE PENCILVOX_ADDON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pencilvox/*.py
+       ${PROJECT_SOURCE_DIR}/data/*.json)
   add_custom_command(
     OUTPUT ${PENCILVOX_ADDON_ZIP}
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/make_addon_zip.py

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The native preview agrees with Cycles' scan preset (DESIGN 6).
 
-Both read the same paper looks (addon/pencilvox/core/paper_looks.json) and
+Both read the same paper looks (data/paper_looks.json) and
 light the sheet the same way (sun 45 degrees high from the upper left, a
 calibrated exposure: a lit white stack shows its R_inf).  The red patch sheet
 (conftest.red_patch: 128 x 96, #c0282d) is rendered both ways at one pixel

@@ -8,7 +8,8 @@ the Blender 4.2+ extension zip (blender_manifest.toml, bundled wheel).
         -o pencilvox-addon.zip
 
 The legacy zip's top folder is ``pencilvox/`` (the package, without
-__pycache__ and *.pyc); each --module (the native _pencilvox extension,
+__pycache__ and *.pyc, with the repository's data/*.json in pencilvox/data/);
+each --module (the native _pencilvox extension,
 optional) is copied inside the package, so ``from . import _pencilvox`` finds
 it once installed (Edit > Preferences > Add-ons > Install).
 
@@ -63,6 +64,21 @@ def package_files(addon_dir, prefix=None):
     return out
 
 
+# The facts the add-on shares with the C++ core (data/*.json): the package
+# reads them from its data/ folder once installed (core/facts.py).
+DEFAULT_DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
+
+
+def data_files(data_dir, prefix):
+    """(path on disk, path in the zip) of every data/*.json, under ``prefix``data/."""
+    if not os.path.isdir(data_dir):
+        raise ValueError("no data folder %s (the repository's data/)" % data_dir)
+    names = sorted(f for f in os.listdir(data_dir) if f.endswith(".json"))
+    if not names:
+        raise ValueError("no .json files in %s" % data_dir)
+    return [(os.path.join(data_dir, f), prefix + "data/" + f) for f in names]
+
+
 def _add(zf, src, arcname, compress=True):
     """One entry: ``src`` is a file's path (its permission bits are kept) or
     the entry's bytes (mode 0644)."""
@@ -105,7 +121,7 @@ def _write_zip(entries, output, stored=()):
     return names
 
 
-def make_zip(addon_dir, modules, output):
+def make_zip(addon_dir, modules, output, data_dir=DEFAULT_DATA):
     """The legacy add-on zip (bl_info; Blender 3.4's Install)."""
     addon_dir = _check_package(addon_dir)
     init = os.path.join(addon_dir, "__init__.py")
@@ -113,7 +129,7 @@ def make_zip(addon_dir, modules, output):
         if "bl_info" not in fh.read():
             raise ValueError("%s has no bl_info: not a Blender add-on" % init)
     top = os.path.basename(addon_dir)
-    entries = package_files(addon_dir)
+    entries = package_files(addon_dir) + data_files(data_dir, top + "/")
     for m in modules:
         base = os.path.basename(m)
         if not os.path.isfile(m):
@@ -149,7 +165,7 @@ def render_manifest(template, version, wheels):
     return text
 
 
-def make_extension_zip(addon_dir, manifest_template, version, wheels, output):
+def make_extension_zip(addon_dir, manifest_template, version, wheels, output, data_dir=DEFAULT_DATA):
     """The Blender 4.2+ extension zip: the package's files and the filled-in
     blender_manifest.toml at the root, each wheel in wheels/."""
     addon_dir = _check_package(addon_dir)
@@ -163,7 +179,7 @@ def make_extension_zip(addon_dir, manifest_template, version, wheels, output):
                              % (os.path.basename(w), wheel_version(w), version))
     with open(manifest_template, encoding="utf-8") as fh:
         manifest = render_manifest(fh.read(), version, wheels)
-    entries = package_files(addon_dir, prefix="")
+    entries = package_files(addon_dir, prefix="") + data_files(data_dir, "")
     if any(a == MANIFEST for _, a in entries):
         raise ValueError("%s has a %s of its own: the manifest is generated" % (addon_dir, MANIFEST))
     entries.append((manifest.encode("utf-8"), MANIFEST))
@@ -186,6 +202,8 @@ def main(argv=None):
     ap.add_argument("--version", help="extension: the version (the CMake project version)")
     ap.add_argument("--wheel", action="append", default=[],
                     help="extension: a wheel to bundle in wheels/ (repeatable)")
+    ap.add_argument("--data", default=DEFAULT_DATA,
+                    help="the shared facts to ship in the package's data/ (default: the repository's data/)")
     ap.add_argument("-o", "--output", required=True, help="zip to write")
     a = ap.parse_args(argv)
     try:
@@ -194,11 +212,11 @@ def main(argv=None):
                 raise ValueError("--module is for the legacy zip: the extension's module comes in --wheel")
             if not (a.manifest and a.version and a.wheel):
                 raise ValueError("--extension needs --manifest, --version and --wheel")
-            names = make_extension_zip(a.addon, a.manifest, a.version, a.wheel, a.output)
+            names = make_extension_zip(a.addon, a.manifest, a.version, a.wheel, a.output, a.data)
         else:
             if a.manifest or a.version or a.wheel:
                 raise ValueError("--manifest, --version and --wheel need --extension")
-            names = make_zip(a.addon, a.module, a.output)
+            names = make_zip(a.addon, a.module, a.output, a.data)
     except (ValueError, OSError) as exc:
         print("make_addon_zip: error: %s" % exc, file=sys.stderr)
         return 2

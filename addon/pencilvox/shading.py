@@ -296,7 +296,7 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
                           has_pigment=True, has_paper=True):
     """A new material "<name> Pencilvox" for a canvas of voxel size ``voxel_size_m``.
 
-    ``paper``: a look of transfer.PAPER_LOOKS (core/paper_looks.json: color and
+    ``paper``: a look of transfer.PAPER_LOOKS (data/paper_looks.json: color and
     transfer function) or a linear RGB triple (the white look's transfer
     function in that color); ``paper_density`` (Solid Density), ``ramp_start``,
     ``ramp_width``, ``loose_density``: None takes the look's value;

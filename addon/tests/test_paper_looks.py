@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The paper looks come from core/paper_looks.json, the file the native preview
+"""The paper looks come from data/paper_looks.json, the file the native preview
 compiles in (native/core/paper_looks.h; native/tests/test_preview.cpp checks
 the C++ side against the same file and against the numbers below)."""
 import json
@@ -38,10 +38,10 @@ def test_looks_file_is_the_one_definition():
 
 
 def test_native_side_compiles_the_same_file():
-    """The C++ reads the JSON through a generated header of native/core."""
+    """The C++ reads every data file through a generated header of native/core."""
     cmake = open(os.path.join(ROOT, "native", "core", "CMakeLists.txt")).read()
-    assert "addon/pencilvox/core/paper_looks.json" in cmake
-    assert "paper_looks.cpp" in cmake
+    assert "foreach(name paper_looks paper_presets pigments render_options)" in cmake
+    assert transfer.LOOKS_FILE == os.path.join(ROOT, "data", "paper_looks.json")
 
 
 # Reference values, also asserted in native/tests/test_preview.cpp

@@ -16,6 +16,7 @@ add_library(pencilvox_core STATIC
   paper_looks.cpp
   pencil.cpp
   preview.cpp
+  render_options.cpp
   paper_presets.cpp
   stroke_lanes.cpp
   stroke_points.cpp
@@ -25,10 +26,18 @@ target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)
 target_link_libraries(pencilvox_core PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(pencilvox_core PRIVATE -Wall -Wextra)
 
-# The paper looks: one JSON file shared with the add-on (core/transfer.py),
-# compiled in as a string (core/paper_looks.h).
-set(PENCILVOX_PAPER_LOOKS ${PROJECT_SOURCE_DIR}/addon/pencilvox/core/paper_looks.json)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PENCILVOX_PAPER_LOOKS})
-file(READ ${PENCILVOX_PAPER_LOOKS} PENCILVOX_PAPER_LOOKS_JSON)
-configure_file(paper_looks_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/generated/paper_looks_json.h @ONLY)
+# The facts that C++ and the add-on share live in data/*.json, once: each is
+# compiled in as a string (core/generated/<name>_json.h) that the core parses
+# on first use; the add-on reads the same files (core/facts.py).
+set(PENCILVOX_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+foreach(name paper_looks paper_presets pigments render_options)
+  set(PENCILVOX_DATA_FILE ${name}.json)
+  set(PENCILVOX_DATA_SYMBOL k_${name}_json)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PENCILVOX_DATA_DIR}/${name}.json)
+  file(READ ${PENCILVOX_DATA_DIR}/${name}.json PENCILVOX_DATA_JSON)
+  if(PENCILVOX_DATA_JSON MATCHES "\\)pencilvox_json")
+    message(FATAL_ERROR "data/${name}.json contains the raw string's delimiter")
+  endif()
+  configure_file(data_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/generated/${name}_json.h @ONLY)
+endforeach()
 target_include_directories(pencilvox_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -31,55 +31,57 @@ void read_format(JsonObjectReader& doc) {
   fail_at("format", fmt::format("must be '{}', got '{}'", kDocumentFormat, format));
 }
 
-void read_pulp(JsonObjectReader r, PulpParams& p, const PaperPreset& preset, const PaperParams& paper) {
-  p.radius = r.number("radius", p.radius, Range::half_open(0, 64));
-  p.length = r.number("length", p.length, Range::half_open(0, 100000));
-  p.count = r.optional_integer("count", Range::closed(0, 1e8))
-                .value_or(scaled_count(p.count, preset, paper.size_x, paper.size_y, paper.depth));
-  p.density = r.number("density", p.density, Range::half_open(0, 1));
-  p.density_spread = r.number("density_spread", p.density_spread, Range::closed(0, 1));
-  p.orientation_spread_deg = r.number("orientation_spread_deg", p.orientation_spread_deg, Range::closed(0, 180));
-  p.tilt_deg = r.number("tilt_deg", p.tilt_deg, Range::closed(0, 45));
-  p.constriction = r.number("constriction", p.constriction, Range::closed(0, 0.9));
-  p.defacing = r.number("defacing", p.defacing, Range::closed(0, 1));
-  p.fringe = r.number("fringe", p.fringe, Range::closed(0, 1));
-  r.done();
+Range range_of(const PaperField& f) { return {f.min, f.max, f.min_exclusive, false}; }
+
+// Every field of pulp and talc is data/paper_presets.json's: its range and
+// the member it sets come from there; the fallback is the preset's value.
+template <class Params>
+void read_fields(JsonObjectReader& r, Params& params, const std::vector<PaperField>& fields,
+                 double Params::*(*member)(const std::string&)) {
+  for (const auto& f : fields) {
+    double Params::*m = member(f.key);
+    params.*m = r.number(f.key, params.*m, range_of(f));
+  }
 }
 
-void read_talc(JsonObjectReader r, TalcParams& t, const PaperPreset& preset, const PaperParams& paper) {
-  t.radius = r.number("radius", t.radius, Range::half_open(0, 1000));
-  t.thickness = r.number("thickness", t.thickness, Range::half_open(0, 256));
-  t.count = r.optional_integer("count", Range::closed(0, 1e8))
-                .value_or(scaled_count(t.count, preset, paper.size_x, paper.size_y, paper.depth));
-  t.density = r.number("density", t.density, Range::half_open(0, 1));
-  t.radius_spread = r.number("radius_spread", t.radius_spread, Range::closed(0, 1));
-  t.thickness_spread = r.number("thickness_spread", t.thickness_spread, Range::closed(0, 1));
-  t.density_spread = r.number("density_spread", t.density_spread, Range::closed(0, 1));
+template <class Params>
+void read_primitives(JsonObjectReader r, Params& p, const std::vector<PaperField>& fields,
+                     double Params::*(*member)(const std::string&), const PaperPreset& preset,
+                     const PaperParams& paper) {
+  const PaperFields& all = paper_fields();
+  p.count = r.optional_integer("count", Range::closed(all.count_min, all.count_max))
+                .value_or(scaled_count(p.count, preset, paper.size_x, paper.size_y, paper.depth));
+  read_fields(r, p, fields, member);
   r.done();
 }
 
 PaperParams read_paper(JsonObjectReader r) {
-  const std::string preset_name = r.string("preset", "table1-1");
+  const PaperFields& fields = paper_fields();
+  auto sheet = [&](const char* key) { return range_of(paper_field(fields.sheet, key)); };
+  const std::string preset_name = r.string("preset", paper_presets().front().name);
   const PaperPreset& preset = find_paper_preset(preset_name, r.field_path("preset"));
   PaperParams p = preset.params;
   if (r.has("size")) {
-    const auto size = r.numbers("size", 2, Range::closed(1, 32768));
+    const Range side = sheet("size");
+    r.numbers("size", 2, side);
     const std::string sp = r.field_path("size");
-    p.size_x = static_cast<int>(check_integer(r.raw("size")[0], sp + "[0]", Range::closed(1, 32768)));
-    p.size_y = static_cast<int>(check_integer(r.raw("size")[1], sp + "[1]", Range::closed(1, 32768)));
-    (void)size;
+    p.size_x = static_cast<int>(check_integer(r.raw("size")[0], sp + "[0]", side));
+    p.size_y = static_cast<int>(check_integer(r.raw("size")[1], sp + "[1]", side));
   }
-  p.depth = static_cast<int>(r.integer("depth", p.depth, Range::closed(1, 255)));
-  p.headroom = static_cast<int>(r.integer("headroom", p.headroom, Range::closed(0, 1024)));
-  p.voxel_size_mm = r.number("voxel_size_mm", p.voxel_size_mm, Range::half_open(0, 10));
-  p.solid_threshold = r.number("solid_threshold", p.solid_threshold, Range::half_open(0, 1));
-  p.accessibility_tolerance = r.number("accessibility_tolerance", p.accessibility_tolerance, Range::half_open(0, 100));
-  p.machine_direction_deg = r.number("machine_direction_deg", p.machine_direction_deg, Range::closed(-360, 360));
+  p.depth = static_cast<int>(r.integer("depth", p.depth, sheet("depth")));
+  p.headroom = static_cast<int>(r.integer("headroom", p.headroom, sheet("headroom")));
+  p.voxel_size_mm = r.number("voxel_size_mm", p.voxel_size_mm, sheet("voxel_size_mm"));
+  p.solid_threshold = r.number("solid_threshold", p.solid_threshold, sheet("solid_threshold"));
+  p.accessibility_tolerance =
+      r.number("accessibility_tolerance", p.accessibility_tolerance, sheet("accessibility_tolerance"));
+  p.machine_direction_deg = r.number("machine_direction_deg", p.machine_direction_deg, sheet("machine_direction_deg"));
   // Fields of pulp and talc are read after the sheet's size, so that default
   // counts scale with it.
   const Json empty = Json::object();
-  read_pulp(JsonObjectReader(r.has("pulp") ? r.raw("pulp") : empty, r.field_path("pulp")), p.pulp, preset, p);
-  read_talc(JsonObjectReader(r.has("talc") ? r.raw("talc") : empty, r.field_path("talc")), p.talc, preset, p);
+  read_primitives(JsonObjectReader(r.has("pulp") ? r.raw("pulp") : empty, r.field_path("pulp")), p.pulp, fields.pulp,
+                  &pulp_member, preset, p);
+  read_primitives(JsonObjectReader(r.has("talc") ? r.raw("talc") : empty, r.field_path("talc")), p.talc, fields.talc,
+                  &talc_member, preset, p);
   r.done();
   return p;
 }

@@ -4,24 +4,37 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/generated/pigments_json.h"
 
 namespace pencilvox {
 
+namespace {
+// data/pigments.json, shared with the add-on (core/drawing_doc.py).
+std::vector<NamedPigment> parse_pigments() {
+  const auto j = nlohmann::json::parse(k_pigments_json);
+  if (j.value("format", "") != "pencilvox.pigments/1") throw std::logic_error("data/pigments.json: unknown format");
+  std::vector<NamedPigment> out;
+  for (const auto& p : j.at("pigments")) {
+    NamedPigment named;
+    named.name = p.at("name").get<std::string>();
+    auto rgb = [&](const char* key) {
+      const auto& v = p.at(key);
+      if (!v.is_array() || v.size() != 3) throw std::logic_error("data/pigments.json: " + named.name + "." + key);
+      return Rgb{v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
+    };
+    named.km = {rgb("k"), rgb("s")};
+    out.push_back(named);
+  }
+  return out;
+}
+}  // namespace
+
 const std::vector<NamedPigment>& named_pigments() {
-  static const std::vector<NamedPigment> table = {
-      {"quinacridone_rose", {{0.22f, 1.47f, 0.57f}, {0.05f, 0.003f, 0.03f}}},
-      {"indian_red", {{0.46f, 1.07f, 1.50f}, {1.28f, 0.38f, 0.21f}}},
-      {"cadmium_yellow", {{0.10f, 0.36f, 3.45f}, {0.97f, 0.65f, 0.007f}}},
-      {"hookers_green", {{1.62f, 0.61f, 1.64f}, {0.01f, 0.012f, 0.003f}}},
-      {"cerulean_blue", {{1.52f, 0.32f, 0.25f}, {0.06f, 0.26f, 0.40f}}},
-      {"burnt_umber", {{0.74f, 1.54f, 2.10f}, {0.09f, 0.09f, 0.004f}}},
-      {"cadmium_red", {{0.14f, 1.08f, 1.68f}, {0.77f, 0.015f, 0.018f}}},
-      {"brilliant_orange", {{0.13f, 0.81f, 3.45f}, {0.005f, 0.009f, 0.007f}}},
-      {"hansa_yellow", {{0.06f, 0.21f, 1.78f}, {0.50f, 0.88f, 0.009f}}},
-      {"phthalo_green", {{1.55f, 0.47f, 0.63f}, {0.01f, 0.05f, 0.035f}}},
-      {"french_ultramarine", {{0.86f, 0.86f, 0.06f}, {0.005f, 0.005f, 0.09f}}},
-      {"interference_lilac", {{0.08f, 0.11f, 0.07f}, {1.25f, 0.42f, 1.43f}}},
-  };
+  static const std::vector<NamedPigment> table = parse_pigments();
   return table;
 }
 

@@ -41,7 +41,7 @@ PaperLooks parse() {
 }
 }  // namespace
 
-const char* paper_looks_json() { return kPaperLooksJson; }
+const char* paper_looks_json() { return k_paper_looks_json; }
 
 const PaperLooks& paper_looks() {
   static const PaperLooks table = parse();

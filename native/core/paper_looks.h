@@ -3,7 +3,7 @@
 /// @brief The paper looks (paper color transfer functions) and the pigment
 /// scales shared by the native preview and the add-on's Cycles material.
 ///
-/// There is one definition: addon/pencilvox/core/paper_looks.json, compiled
+/// There is one definition: data/paper_looks.json, compiled
 /// in here at build time and read by the add-on's core/transfer.py
 /// (native/tests/test_preview.cpp and addon/tests/test_paper_looks.py check
 /// both sides against the file). Per voxel of occupancy o = pulp + talc and
@@ -45,7 +45,7 @@ struct PaperLooks {
   std::vector<PaperLook> looks;
 };
 
-/// The table of addon/pencilvox/core/paper_looks.json (parsed once).
+/// The table of data/paper_looks.json (parsed once).
 const PaperLooks& paper_looks();
 /// The JSON text it was compiled from.
 const char* paper_looks_json();

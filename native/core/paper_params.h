@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file paper_params.h
 /// @brief Parameters of the paper microstructure sub-model (paper 3.3,
-/// DESIGN 4.1) and the named presets.
+/// DESIGN 4.1) and the named presets. Every default, range and preset is
+/// data/paper_presets.json's (shared with the add-on), compiled in: the
+/// structs below hold no defaults of their own.
 #pragma once
 
 #include <cstdint>
@@ -13,37 +15,37 @@ namespace pencilvox {
 /// Pulp fibers: cylinders, randomly constricted, defaced and sparsely fringed.
 struct PulpParams {
   std::int64_t count = 0;              ///< fibers on the sheet
-  double radius = 4.0;                 ///< voxels
-  double length = 400.0;               ///< voxels
-  double density = 0.03;               ///< mean material density of one fiber
-  double density_spread = 0.5;         ///< relative spread of that density, [0, 1]
-  double orientation_spread_deg = 25;  ///< local random spread about the machine direction
-  double tilt_deg = 0.8;               ///< spread of the fiber axis out of the sheet plane
-  double constriction = 0.35;          ///< relative depth of the radius' random narrowing, [0, 0.9]
-  double defacing = 0.35;              ///< share of a fiber's length with a face cut away, [0, 1]
-  double fringe = 0.015;               ///< fibrils per voxel of fiber length
+  double radius = 0;                 ///< voxels
+  double length = 0;               ///< voxels
+  double density = 0;               ///< mean material density of one fiber
+  double density_spread = 0;         ///< relative spread of that density, [0, 1]
+  double orientation_spread_deg = 0;  ///< local random spread about the machine direction
+  double tilt_deg = 0;               ///< spread of the fiber axis out of the sheet plane
+  double constriction = 0;          ///< relative depth of the radius' random narrowing, [0, 0.9]
+  double defacing = 0;              ///< share of a fiber's length with a face cut away, [0, 1]
+  double fringe = 0;               ///< fibrils per voxel of fiber length
 };
 
 /// Loading matter: thick disks of varied radius, thickness and density.
 struct TalcParams {
   std::int64_t count = 0;
-  double radius = 20.0;
-  double thickness = 6.0;
-  double density = 0.04;          ///< mean material density of one disk
-  double radius_spread = 0.5;     ///< relative, [0, 1]
-  double thickness_spread = 0.5;  ///< relative, [0, 1]
-  double density_spread = 0.5;    ///< relative, [0, 1]
+  double radius = 0;
+  double thickness = 0;
+  double density = 0;          ///< mean material density of one disk
+  double radius_spread = 0;     ///< relative, [0, 1]
+  double thickness_spread = 0;  ///< relative, [0, 1]
+  double density_spread = 0;    ///< relative, [0, 1]
 };
 
 struct PaperParams {
-  std::string preset = "table1-1";
-  int size_x = 2048, size_y = 1536;
-  int depth = 6;      ///< paper layers
-  int headroom = 4;   ///< empty layers above the paper reserved for pigment
-  double voxel_size_mm = 0.02;
-  double solid_threshold = 0.5;
-  double accessibility_tolerance = 0.5;  ///< voxels, DESIGN 4.2
-  double machine_direction_deg = 0.0;    ///< global fiber orientation, 0 = along x
+  std::string preset;
+  int size_x = 0, size_y = 0;
+  int depth = 0;      ///< paper layers
+  int headroom = 0;   ///< empty layers above the paper reserved for pigment
+  double voxel_size_mm = 0;
+  double solid_threshold = 0;
+  double accessibility_tolerance = 0;  ///< voxels, DESIGN 4.2
+  double machine_direction_deg = 0;    ///< global fiber orientation, 0 = along x
   PulpParams pulp;
   TalcParams talc;
 };
@@ -52,10 +54,32 @@ struct PaperParams {
 /// scale with the sheet's volume, so any size keeps the same texture.
 struct PaperPreset {
   std::string name;
+  std::string label;
   std::string description;
   PaperParams params;  ///< with counts for ref_size
-  int ref_x = 2048, ref_y = 1536, ref_depth = 6;
+  int ref_x = 0, ref_y = 0, ref_depth = 0;
 };
+
+/// A numeric field of the document's paper, pulp or talc object: its
+/// default and the range the document accepts, [min, max] or (min, max].
+struct PaperField {
+  std::string key;
+  double default_value = 0;
+  double min = 0, max = 0;
+  bool min_exclusive = false;
+  bool integer = false;
+};
+
+struct PaperFields {
+  std::vector<PaperField> sheet, pulp, talc;
+  double count_min = 0, count_max = 0;  ///< range of pulp.count and talc.count
+};
+const PaperFields& paper_fields();
+/// The field of `fields` named `key`; std::logic_error if there is none.
+const PaperField& paper_field(const std::vector<PaperField>& fields, const std::string& key);
+/// The members that the fields of pulp_fields / talc_fields set.
+double PulpParams::*pulp_member(const std::string& key);
+double TalcParams::*talc_member(const std::string& key);
 
 const std::vector<PaperPreset>& paper_presets();
 /// Throws InputError (naming `path` and the known presets) for an unknown name.

@@ -1,60 +1,165 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// The paper's fields and presets, parsed from data/paper_presets.json (the
+// add-on reads the same file: one definition, pinned by tests on both sides).
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include "core/error.h"
+#include "core/generated/paper_presets_json.h"
 #include "core/json_reader.h"
 #include "core/paper_params.h"
 
 namespace pencilvox {
 
 namespace {
+using Json = nlohmann::json;
 
-PaperPreset table1(const std::string& name, const std::string& description, double fiber_length,
-                   std::int64_t fibers, double disk_radius, std::int64_t disks) {
-  PaperPreset p;
-  p.name = name;
-  p.description = description;
-  p.params.preset = name;
-  p.params.pulp.radius = 4.0;
-  p.params.pulp.length = fiber_length;
-  p.params.pulp.count = fibers;
-  p.params.talc.radius = disk_radius;
-  p.params.talc.thickness = 6.0;
-  p.params.talc.count = disks;
-  return p;
+// The JSON keys of the pulp and talc fields, beside the members they set.
+// A key of the file without a member here (or the other way round) is a
+// build that cannot be right: parse() refuses it.
+const std::pair<const char*, double PulpParams::*> kPulpMembers[] = {
+    {"radius", &PulpParams::radius},
+    {"length", &PulpParams::length},
+    {"density", &PulpParams::density},
+    {"density_spread", &PulpParams::density_spread},
+    {"orientation_spread_deg", &PulpParams::orientation_spread_deg},
+    {"tilt_deg", &PulpParams::tilt_deg},
+    {"constriction", &PulpParams::constriction},
+    {"defacing", &PulpParams::defacing},
+    {"fringe", &PulpParams::fringe},
+};
+const std::pair<const char*, double TalcParams::*> kTalcMembers[] = {
+    {"radius", &TalcParams::radius},
+    {"thickness", &TalcParams::thickness},
+    {"density", &TalcParams::density},
+    {"radius_spread", &TalcParams::radius_spread},
+    {"thickness_spread", &TalcParams::thickness_spread},
+    {"density_spread", &TalcParams::density_spread},
+};
+
+template <class Members>
+auto member_of(const Members& members, const std::string& key, const char* what) {
+  for (const auto& [name, member] : members)
+    if (key == name) return member;
+  throw std::logic_error(fmt::format("data/paper_presets.json: {} field '{}' has no member", what, key));
 }
 
-PaperPreset resized(PaperPreset p, const std::string& name, const std::string& description, int x, int y) {
-  p.name = name;
-  p.description = description;
-  p.params.preset = name;
-  p.params.size_x = x;
-  p.params.size_y = y;
-  return p;
+std::vector<PaperField> read_fields(const Json& list) {
+  std::vector<PaperField> out;
+  for (const auto& f : list) {
+    PaperField field;
+    field.key = f.at("key").get<std::string>();
+    const Json& d = f.at("default");
+    field.default_value = d.is_array() ? 0.0 : d.get<double>();  // "size" is a pair: read by the sheet
+    field.min = f.at("min").get<double>();
+    field.max = f.at("max").get<double>();
+    field.min_exclusive = f.value("min_exclusive", false);
+    field.integer = f.value("integer", false);
+    out.push_back(field);
+  }
+  return out;
 }
 
-std::vector<PaperPreset> make_presets() {
-  std::vector<PaperPreset> v;
-  // Table 1 of the model paper, columns 1 and 2 as printed.
-  v.push_back(table1("table1-1", "Table 1 No. 1: 40,000 fibers r 4 L 400, 20,054 talc disks r 20 t 6", 400, 40000, 20, 20054));
-  v.push_back(table1("table1-2", "Table 1 No. 2: 25,000 fibers r 4 L 500, 14,582 talc disks r 30 t 6", 500, 25000, 30, 14582));
-  // Column 3 of Table 1 is illegible in our copy but for a pulp share of
-  // 67.994 %; these primitives give that share and a heavier, talc-rich sheet.
-  v.push_back(table1("table1-3", "Table 1 No. 3 (reconstructed: 68 % pulp by primitive volume): 40,000 fibers r 4 L 300, 24,100 talc disks r 25 t 6", 300, 40000, 25, 24100));
-  const PaperPreset& base = v.front();
-  v.push_back(resized(base, "demo", "table1-1 texture on a 1024 x 768 sheet", 1024, 768));
-  v.push_back(resized(base, "small", "table1-1 texture on a 256 x 192 sheet, for tests and quick looks", 256, 192));
-  return v;
+template <class Members>
+void check_members(const std::vector<PaperField>& fields, const Members& members, const char* what) {
+  if (fields.size() != std::size(members))
+    throw std::logic_error(fmt::format("data/paper_presets.json: {} fields and members differ", what));
+  for (const auto& f : fields) member_of(members, f.key, what);
 }
 
+struct Tables {
+  PaperFields fields;
+  std::vector<PaperPreset> presets;
+};
+
+Tables parse() {
+  const Json j = Json::parse(k_paper_presets_json);
+  if (j.value("format", "") != "pencilvox.paper_presets/1")
+    throw std::logic_error("data/paper_presets.json: unknown format");
+  Tables t;
+  t.fields.sheet = read_fields(j.at("sheet_fields"));
+  t.fields.pulp = read_fields(j.at("pulp_fields"));
+  t.fields.talc = read_fields(j.at("talc_fields"));
+  t.fields.count_min = j.at("count_range").at(0).get<double>();
+  t.fields.count_max = j.at("count_range").at(1).get<double>();
+  check_members(t.fields.pulp, kPulpMembers, "pulp");
+  check_members(t.fields.talc, kTalcMembers, "talc");
+
+  // The document's defaults: what a paper without presets would be.
+  PaperParams base;
+  auto sheet = [&](const char* key) { return paper_field(t.fields.sheet, key).default_value; };
+  for (const auto& f : j.at("sheet_fields"))
+    if (f.at("key") == "size") {
+      base.size_x = f.at("default").at(0).get<int>();
+      base.size_y = f.at("default").at(1).get<int>();
+    }
+  base.depth = static_cast<int>(sheet("depth"));
+  base.headroom = static_cast<int>(sheet("headroom"));
+  base.voxel_size_mm = sheet("voxel_size_mm");
+  base.solid_threshold = sheet("solid_threshold");
+  base.accessibility_tolerance = sheet("accessibility_tolerance");
+  base.machine_direction_deg = sheet("machine_direction_deg");
+  for (const auto& f : t.fields.pulp) base.pulp.*member_of(kPulpMembers, f.key, "pulp") = f.default_value;
+  for (const auto& f : t.fields.talc) base.talc.*member_of(kTalcMembers, f.key, "talc") = f.default_value;
+  const Json& ref = j.at("reference_size");
+
+  for (const auto& entry : j.at("presets")) {
+    PaperPreset p;
+    p.params = base;
+    if (entry.contains("like")) {
+      const std::string like = entry.at("like").get<std::string>();
+      bool found = false;
+      for (const auto& earlier : t.presets)
+        if (earlier.name == like) p.params = earlier.params, found = true;
+      if (!found) throw std::logic_error("data/paper_presets.json: 'like' names no earlier preset: " + like);
+    }
+    p.name = entry.at("name").get<std::string>();
+    p.label = entry.at("label").get<std::string>();
+    p.description = entry.at("description").get<std::string>();
+    p.params.preset = p.name;
+    p.params.size_x = entry.at("size").at(0).get<int>();
+    p.params.size_y = entry.at("size").at(1).get<int>();
+    // value() returns a copy: keep it alive for the loop over its items.
+    const Json pulp = entry.value("pulp", Json::object()), talc = entry.value("talc", Json::object());
+    for (const auto& [key, value] : pulp.items())
+      if (key == "count") p.params.pulp.count = value.get<std::int64_t>();
+      else p.params.pulp.*member_of(kPulpMembers, key, "pulp") = value.get<double>();
+    for (const auto& [key, value] : talc.items())
+      if (key == "count") p.params.talc.count = value.get<std::int64_t>();
+      else p.params.talc.*member_of(kTalcMembers, key, "talc") = value.get<double>();
+    p.ref_x = ref.at(0).get<int>();
+    p.ref_y = ref.at(1).get<int>();
+    p.ref_depth = ref.at(2).get<int>();
+    t.presets.push_back(std::move(p));
+  }
+  const std::string fallback = j.at("default_preset").get<std::string>();
+  if (t.presets.empty() || t.presets.front().name != fallback)
+    throw std::logic_error("data/paper_presets.json: the default preset must come first");
+  return t;
+}
+
+const Tables& tables() {
+  static const Tables t = parse();
+  return t;
+}
 }  // namespace
 
-const std::vector<PaperPreset>& paper_presets() {
-  static const std::vector<PaperPreset> presets = make_presets();
-  return presets;
+const PaperFields& paper_fields() { return tables().fields; }
+
+const PaperField& paper_field(const std::vector<PaperField>& fields, const std::string& key) {
+  for (const auto& f : fields)
+    if (f.key == key) return f;
+  throw std::logic_error("data/paper_presets.json: no field " + key);
 }
+
+double PulpParams::*pulp_member(const std::string& key) { return member_of(kPulpMembers, key, "pulp"); }
+double TalcParams::*talc_member(const std::string& key) { return member_of(kTalcMembers, key, "talc"); }
+
+const std::vector<PaperPreset>& paper_presets() { return tables().presets; }
 
 const PaperPreset& find_paper_preset(const std::string& name, const std::string& path) {
   std::string known;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The native preview (core/preview.h) and the paper looks it shares with the
-// add-on (core/paper_looks.h, addon/pencilvox/core/paper_looks.json).
+// add-on (core/paper_looks.h, data/paper_looks.json).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
@@ -47,9 +47,9 @@ std::array<double, 3> region(const PreviewImage& img, int x0, int x1, int y0, in
 
 }  // namespace
 
-TEST(PaperLooks, CompiledFromTheAddonsFile) {
-  std::ifstream in(PENCILVOX_SOURCE_DIR "/addon/pencilvox/core/paper_looks.json");
-  ASSERT_TRUE(in) << "addon/pencilvox/core/paper_looks.json";
+TEST(PaperLooks, CompiledFromTheDataFile) {
+  std::ifstream in(PENCILVOX_SOURCE_DIR "/data/paper_looks.json");
+  ASSERT_TRUE(in) << "data/paper_looks.json";
   std::stringstream text;
   text << in.rdbuf();
   const auto j = nlohmann::json::parse(text.str());

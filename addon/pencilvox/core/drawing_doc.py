@@ -15,56 +15,35 @@ import json
 import math
 from typing import Dict, List, Optional, Sequence
 
+from . import facts
+
 FORMAT = "pencilvox.drawing/1"
 
-# name, label, sheet size of the preset, description (docs/DOCUMENT.md)
-PAPER_PRESETS = [
-    ("table1-1", "Table 1 No. 1", (2048, 1536), "40,000 fibers r 4 L 400; 20,054 talc disks r 20 t 6"),
-    ("table1-2", "Table 1 No. 2", (2048, 1536), "25,000 fibers r 4 L 500; 14,582 talc disks r 30 t 6"),
-    ("table1-3", "Table 1 No. 3", (2048, 1536), "40,000 fibers r 4 L 300; 24,100 talc disks r 25 t 6"),
-    ("demo", "Demo", (1024, 768), "table1-1's texture on a 1024 x 768 sheet"),
-    ("small", "Small", (256, 192), "table1-1's texture on a 256 x 192 sheet"),
-]
-PRESET_NAMES = [p[0] for p in PAPER_PRESETS]
+# The paper's fields and presets and the named pigments: data/*.json, shared
+# with the core (core/facts.py).
+_PAPER = facts.load("paper_presets")
 
-# Editable fiber (pulp) and talc parameters: key, label, default (table1-1),
-# min, max, description.  Ranges are the document's (docs/DOCUMENT.md).
-FIBER_FIELDS = [
-    ("radius", "Radius", 4.0, 0.1, 64.0, "Fiber radius in voxels (each fiber varies it by +-15 %)"),
-    ("length", "Length", 400.0, 1.0, 100000.0, "Fiber length in voxels (+-30 % per fiber)"),
-    ("density", "Density", 0.03, 0.001, 1.0, "Mean material density of one fiber; densities add up"),
-    ("density_spread", "Density spread", 0.5, 0.0, 1.0, "Relative spread of the fiber density"),
-    ("orientation_spread_deg", "Orientation spread", 25.0, 0.0, 180.0,
-     "Local random spread (degrees) about the machine direction"),
-    ("tilt_deg", "Tilt", 0.8, 0.0, 45.0, "Spread of the fiber axis out of the sheet plane (degrees)"),
-    ("constriction", "Constriction", 0.35, 0.0, 0.9, "Relative depth of random narrowing"),
-    ("defacing", "Defacing", 0.35, 0.0, 1.0, "Share of the length with one face cut away"),
-    ("fringe", "Fringe", 0.015, 0.0, 1.0, "Fibrils per voxel of fiber length"),
-]
-TALC_FIELDS = [
-    ("radius", "Radius", 20.0, 0.1, 1000.0, "Talc disk radius in voxels"),
-    ("thickness", "Thickness", 6.0, 0.1, 256.0, "Talc disk thickness in voxels"),
-    ("density", "Density", 0.04, 0.001, 1.0, "Mean material density of one disk"),
-    ("radius_spread", "Radius spread", 0.5, 0.0, 1.0, "Relative spread of the radius"),
-    ("thickness_spread", "Thickness spread", 0.5, 0.0, 1.0, "Relative spread of the thickness"),
-    ("density_spread", "Density spread", 0.5, 0.0, 1.0, "Relative spread of the density"),
-]
+
+def _field_tuple(f):
+    """(key, label, default, sidebar min, max, description) of a field of
+    data/paper_presets.json."""
+    lo = f.get("ui_min", f["min"])
+    return (f["key"], f["label"], f["default"], lo, f["max"], f["description"])
+
+
+# name, label, sheet size of the preset, description (docs/DOCUMENT.md)
+PAPER_PRESETS = [(p["name"], p["label"], tuple(p["size"]), p["description"]) for p in _PAPER["presets"]]
+PRESET_NAMES = [p[0] for p in PAPER_PRESETS]
+DEFAULT_PRESET = _PAPER["default_preset"]
+# Editable fiber (pulp) and talc parameters: key, label, default (the
+# document's, which table1-1 keeps), min, max, description.
+FIBER_FIELDS = [_field_tuple(f) for f in _PAPER["pulp_fields"]]
+TALC_FIELDS = [_field_tuple(f) for f in _PAPER["talc_fields"]]
+# The sheet's fields as the document checks them: key -> the field.
+SHEET_FIELDS = {f["key"]: f for f in _PAPER["sheet_fields"]}
 
 # Curtis et al. 1997 (DESIGN 5): K and S per unit pigment amount.
-PIGMENTS = {
-    "quinacridone_rose": ((0.22, 1.47, 0.57), (0.05, 0.003, 0.03)),
-    "indian_red": ((0.46, 1.07, 1.50), (1.28, 0.38, 0.21)),
-    "cadmium_yellow": ((0.10, 0.36, 3.45), (0.97, 0.65, 0.007)),
-    "hookers_green": ((1.62, 0.61, 1.64), (0.01, 0.012, 0.003)),
-    "cerulean_blue": ((1.52, 0.32, 0.25), (0.06, 0.26, 0.40)),
-    "burnt_umber": ((0.74, 1.54, 2.10), (0.09, 0.09, 0.004)),
-    "cadmium_red": ((0.14, 1.08, 1.68), (0.77, 0.015, 0.018)),
-    "brilliant_orange": ((0.13, 0.81, 3.45), (0.005, 0.009, 0.007)),
-    "hansa_yellow": ((0.06, 0.21, 1.78), (0.50, 0.88, 0.009)),
-    "phthalo_green": ((1.55, 0.47, 0.63), (0.01, 0.05, 0.035)),
-    "french_ultramarine": ((0.86, 0.86, 0.06), (0.005, 0.005, 0.09)),
-    "interference_lilac": ((0.08, 0.11, 0.07), (1.25, 0.42, 1.43)),
-}
+PIGMENTS = {p["name"]: (tuple(p["k"]), tuple(p["s"])) for p in facts.load("pigments")["pigments"]}
 PIGMENT_NAMES = sorted(PIGMENTS)
 
 # The palette a new scene starts with: name, sRGB color, hardness, binder, water solubility.
@@ -117,6 +96,16 @@ def pigment_display_srgb(pigment):
     return tuple(out)
 
 
+def _check_sheet(key, value, what=None):
+    """ValueError unless ``value`` lies in the range of the sheet field ``key``."""
+    f = SHEET_FIELDS[key]
+    lo_ok = value > f["min"] if f.get("min_exclusive") else value >= f["min"]
+    if not (lo_ok and value <= f["max"]):
+        raise ValueError("paper %s%s must be in %s%g, %g], got %r"
+                         % (key, " (%s)" % what if what else "", "(" if f.get("min_exclusive") else "[",
+                            f["min"], f["max"], value))
+
+
 def paper_dict(preset="table1-1", size=(512, 384), depth=6, voxel_size_mm=0.02,
                fibers: Optional[Dict] = None, talc: Optional[Dict] = None) -> Dict:
     """The document's ``paper`` object.  ``fibers`` / ``talc``: overrides of the
@@ -124,12 +113,10 @@ def paper_dict(preset="table1-1", size=(512, 384), depth=6, voxel_size_mm=0.02,
     if preset not in PRESET_NAMES:
         raise ValueError("paper preset %r: must be one of %s" % (preset, ", ".join(PRESET_NAMES)))
     sx, sy = (int(v) for v in size)
-    if not (1 <= sx <= 32768 and 1 <= sy <= 32768):
-        raise ValueError("paper size must be in [1, 32768] each, got %d x %d" % (sx, sy))
-    if not 1 <= int(depth) <= 255:
-        raise ValueError("paper depth must be in [1, 255], got %d" % int(depth))
-    if not 0.0 < float(voxel_size_mm) <= 10.0:
-        raise ValueError("voxel size must be in (0, 10] mm, got %r" % (voxel_size_mm,))
+    _check_sheet("size", sx, "width")
+    _check_sheet("size", sy, "height")
+    _check_sheet("depth", int(depth))
+    _check_sheet("voxel_size_mm", float(voxel_size_mm))
     paper = {"preset": preset, "size": [sx, sy], "depth": int(depth),
              "voxel_size_mm": clean(voxel_size_mm)}
     for key, values, fields in (("pulp", fibers, FIBER_FIELDS), ("talc", talc, TALC_FIELDS)):
@@ -271,12 +258,13 @@ PENCIL_DEFAULTS = {"hardness": 0.5, "binder": 0.5, "water_soluble": 0.0}
 def paper_settings(paper: Dict) -> Dict:
     """What the sidebar can show of a document's paper: preset, size, depth,
     voxel size, seed-free; fiber / talc overrides (None when absent)."""
-    preset = paper.get("preset", "table1-1")
-    size = next((p[2] for p in PAPER_PRESETS if p[0] == preset), (2048, 1536))
+    preset = paper.get("preset", DEFAULT_PRESET)
+    size = next((p[2] for p in PAPER_PRESETS if p[0] == preset), tuple(SHEET_FIELDS["size"]["default"]))
     fiber_keys = {f[0] for f in FIBER_FIELDS}
     talc_keys = {f[0] for f in TALC_FIELDS}
-    return {"preset": preset, "size": tuple(paper.get("size", size)), "depth": paper.get("depth", 6),
-            "voxel_size_mm": paper.get("voxel_size_mm", 0.02),
+    return {"preset": preset, "size": tuple(paper.get("size", size)),
+            "depth": paper.get("depth", SHEET_FIELDS["depth"]["default"]),
+            "voxel_size_mm": paper.get("voxel_size_mm", SHEET_FIELDS["voxel_size_mm"]["default"]),
             "fibers": {k: v for k, v in paper.get("pulp", {}).items() if k in fiber_keys} or None,
             "talc": {k: v for k, v in paper.get("talc", {}).items() if k in talc_keys} or None}
 

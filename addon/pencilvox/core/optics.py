@@ -25,8 +25,11 @@ the material does the same per voxel with math nodes.
 """
 from typing import Dict, Sequence, Tuple
 
-PIGMENT_K_SCALE = 0.5        # sigma_a = K / 2
-PIGMENT_S_SCALE = 4.0 / 3.0  # sigma_s = 4 S / 3
+from . import facts
+
+# data/paper_looks.json, shared with the native preview.
+PIGMENT_K_SCALE = float(facts.load("paper_looks")["pigment_k_scale"])   # sigma_a = K / 2
+PIGMENT_S_SCALE = float(facts.load("paper_looks")["pigment_s_scale"])   # sigma_s = 4 S / 3
 
 
 def per_voxel_to_density(optical_depth_per_voxel: float, voxel_size_m: float) -> float:

@@ -61,7 +61,7 @@ at 10 degrees, and of examples/strokes_demo.json, scan):
   conservative and needs many): bare white paper (small, seed 3) renders
   0.93 sRGB in the scan preset at 16 bounces, 0.96 at 64 (scene_setup.py).
 
-Paper looks (PAPER_LOOKS, from core/paper_looks.json, which the native
+Paper looks (PAPER_LOOKS, from data/paper_looks.json, which the native
 preview compiles in: one definition for both).  Each is a whole transfer
 function, color = linear R_inf of a thick stack:
   white drawing paper (0.92, 0.91, 0.88), sRGB ~ #f6f5f1, the values above
@@ -83,7 +83,7 @@ import os
 from dataclasses import dataclass
 from typing import Dict, List, Sequence, Tuple
 
-from . import optics
+from . import facts, optics
 
 PAPER_GROUP = "Pencilvox Paper"
 PIGMENT_GROUP = "Pencilvox Pigment"
@@ -91,13 +91,13 @@ PIGMENT_GROUP = "Pencilvox Pigment"
 GROUP_VERSION = 1
 
 # The paper looks and the pigment scales: one definition shared with the
-# native preview (native/core/paper_looks.h compiles the same file in).
-LOOKS_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper_looks.json")
+# native preview (data/paper_looks.json, which native/core compiles in).
+LOOKS_FILE = facts.path("paper_looks")
 
 
 @dataclass(frozen=True)
 class PaperLook:
-    """A paper color transfer function (core/paper_looks.json)."""
+    """A paper color transfer function (data/paper_looks.json)."""
     name: str
     label: str
     description: str
