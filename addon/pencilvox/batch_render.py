@@ -7,7 +7,9 @@
     PYTHON addon/pencilvox/batch_render.py --vdb paper.vdb -o paper.png ...
         (PYTHON: an interpreter with the bpy module, e.g. .venvs/bpy-4.5/bin/python)
 
-Defaults (core/framing.py): 8 samples, 16 volume bounces, a volume step
+Options and defaults: data/render_options.json, the table `pencilvox render`
+reads too (it passes its options on as given, so the two cannot differ):
+8 samples, 16 volume bounces, a volume step
 rate from the image's voxels per pixel (framing.auto_step_rate: 2 for the
 pumpkin at 800 x 600), denoised with OpenImageDenoise (albedo + normal
 passes) where this Blender has it (scene_setup.oidn_available: 4.5 / 5.0),
@@ -24,6 +26,7 @@ arguments or input file) or 1 (failure inside Blender).  The image is written
 to a temporary name and renamed, so a failed run leaves no partial file.
 """
 import argparse
+import math
 import os
 import sys
 import time
@@ -35,9 +38,6 @@ FORMATS = {".png": "PNG", ".exr": "OPEN_EXR", ".jpg": "JPEG", ".jpeg": "JPEG",
            ".tif": "TIFF", ".tiff": "TIFF"}
 
 
-DEFAULT_SAMPLES = 8     # = core/framing.DEFAULT_SAMPLES (a test checks), parsed before the import
-
-
 class UsageError(Exception):
     pass
 
@@ -47,49 +47,63 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError("%s (see --help)" % message)
 
 
+def _value_type(spec, choices):
+    """argparse's type for one option of data/render_options.json: converts
+    and checks as `pencilvox render` does (native/core/render_options.cpp)."""
+    kind = spec["type"]
+    lo, hi, lo_open = spec.get("min"), spec.get("max"), spec.get("min_exclusive", False)
+
+    def in_range(v):
+        return (lo is None or (v > lo if lo_open else v >= lo)) and (hi is None or v <= hi)
+
+    def range_text():
+        return "%s%g, %g]" % ("(" if lo_open else "[", lo, hi)
+
+    def convert(text):
+        if kind == "choice":
+            if text not in choices:
+                raise argparse.ArgumentTypeError("must be one of %s, got %r" % (", ".join(choices), text))
+            return text
+        if kind in ("int", "float"):
+            try:
+                v = int(text) if kind == "int" else float(text)
+            except ValueError:
+                raise argparse.ArgumentTypeError("must be %s in %s, got %r" % (
+                    "an integer" if kind == "int" else "a number", range_text(), text))
+            if not (math.isfinite(v) and in_range(v)):
+                raise argparse.ArgumentTypeError("must be in %s, got %s" % (range_text(), text))
+            return v
+        if kind == "size":
+            sides = text.lower().split("x")
+            if not (1 <= len(sides) <= 2 and all(x.isdigit() and in_range(int(x)) for x in sides)):
+                raise argparse.ArgumentTypeError(
+                    "must be WxH or W, each side an integer in %s, got %r" % (range_text(), text))
+            return text
+        return text
+    convert.__name__ = spec["name"]   # argparse names the option's type in errors
+    return convert
+
+
 def make_parser():
+    from pencilvox.core import facts, framing, transfer
     p = _Parser(prog=PROG, description="Render a Pencilvox canvas (.vdb) with Cycles.",
                 epilog="Run as: blender -b --factory-startup --python batch_render.py -- ARGS")
     p.add_argument("--vdb", required=True, help="canvas file written by the solver")
     p.add_argument("-o", "--output", required=True,
                    help="image to write (.png, .exr, .jpg, .tif)")
-    p.add_argument("--samples", type=int, default=None,
-                   help="Cycles samples (default 8: core/framing.DEFAULT_SAMPLES)")
-    p.add_argument("--resolution", default=None,
-                   help="WxH, or W (height from the sheet's aspect); "
-                        "default 1 px per column, at most 1600 wide")
-    p.add_argument("--preset", choices=("scan", "raking", "desk"), default="scan",
-                   help="scan: top-down, 45 deg sun; raking: top-down, 10 deg sun (relight "
-                        "with --sun-elevation / --sun-azimuth); desk: the sheet on a desk, "
-                        "perspective camera")
-    p.add_argument("--step-rate", type=float, default=None,
-                   help="Cycles volume step rate (default: from the voxels per pixel, 1 to 2)")
-    p.add_argument("--layers", action="store_true",
-                   help="compositing layers: view layers Scene / Paper / Pigment, film "
-                        "transparent, volume passes; .exr = multilayer EXR, else the composite")
-    p.add_argument("--sun-azimuth", type=float, default=None,
-                   help="degrees counter-clockwise from +x (default 135: upper left)")
-    p.add_argument("--sun-elevation", type=float, default=None,
-                   help="degrees above the sheet (default from the preset)")
-    p.add_argument("--volume-bounces", type=int, default=None,
-                   help="Cycles volume bounces (default 16; more = whiter paper, slower)")
-    p.add_argument("--paper", default="white", help="paper color: white, brown, washi")
-    p.add_argument("--paper-density", type=float, default=None,
-                   help="scattering optical depth of one solid paper voxel "
-                        "(default: core/transfer.py SOLID_DENSITY)")
-    p.add_argument("--pigment-strength", type=float, default=1.0,
-                   help="multiplier on pigment K and S (default 1)")
-    p.add_argument("--smooth", type=float, default=None,
-                   help="reconstruction filter: Gaussian std in voxels applied to the "
-                        "linear image (default 0.5, see core/postfilter.py; 0 = off)")
-    p.add_argument("--no-denoise", dest="denoise", action="store_false", default=True,
-                   help="do not denoise (default: OpenImageDenoise with the albedo and normal "
-                        "passes where this Blender has it; Debian's 3.4 has not)")
-    p.add_argument("--denoise-prefilter", choices=("ACCURATE", "FAST", "NONE"),
-                   default="ACCURATE",
-                   help="OIDN's prefilter of the albedo / normal passes (default ACCURATE)")
-    p.add_argument("--seed", type=int, default=0, help="Cycles sampling seed (default 0)")
-    p.add_argument("--save-blend", default=None, help="also save the set-up scene here")
+    # Every other option is data/render_options.json's, the table that
+    # `pencilvox render` reads too (it passes its options on as given).
+    choices_from = {"paper_looks": list(transfer.PAPER_LOOKS), "presets": list(framing.PRESETS)}
+    for spec in facts.load("render_options")["options"]:
+        flag = "--" + spec["name"]
+        default = spec.get("default")
+        text = spec["help"] + ("" if default is None else " (default %s)" % default)
+        if spec["type"] == "flag":
+            p.add_argument(flag, action="store_true", help=text)
+            continue
+        choices = spec.get("choices") or choices_from.get(spec.get("choices_from"))
+        p.add_argument(flag, type=_value_type(spec, choices), default=default, help=text,
+                       metavar=spec.get("metavar") or (spec["name"].upper().replace("-", "_")))
     return p
 
 
@@ -104,25 +118,14 @@ def script_args(argv):
 
 
 def parse_args(args):
+    """The options, checked (the table's types and ranges, and the output's format)."""
+    _ensure_package_importable()
     a = make_parser().parse_args(args)
-    if a.samples is None:
-        a.samples = DEFAULT_SAMPLES
-    if a.step_rate is not None and not (0.01 <= a.step_rate <= 100.0):
-        raise UsageError("--step-rate must be in [0.01, 100]")
-    if a.samples < 1:
-        raise UsageError("--samples must be >= 1, got %d" % a.samples)
+    a.denoise = not a.no_denoise
     ext = os.path.splitext(a.output)[1].lower()
     if ext not in FORMATS:
         raise UsageError("--output must end in one of %s, got %r"
                          % (", ".join(sorted(FORMATS)), a.output))
-    if a.volume_bounces is not None and a.volume_bounces < 2:
-        raise UsageError("--volume-bounces must be >= 2 (paper turns grey below)")
-    if a.sun_elevation is not None and not (0.0 < a.sun_elevation <= 90.0):
-        raise UsageError("--sun-elevation must be in (0, 90] degrees")
-    if a.paper_density is not None and not (a.paper_density >= 0.0):
-        raise UsageError("--paper-density must be >= 0")
-    if a.smooth is not None and not (0.0 <= a.smooth <= 100.0):
-        raise UsageError("--smooth must be in [0, 100] voxels")
     return a
 
 

@@ -111,13 +111,3 @@ def test_auto_step_rate():
     assert "desk" in framing.PRESETS and framing.preset_sun_elevation("desk") > 0
 
 
-def test_batch_default_samples_is_framings():
-    import importlib.util
-    import os
-    path = os.path.join(os.path.dirname(framing.__file__), "..", "batch_render.py")
-    spec = importlib.util.spec_from_file_location("batch_render_for_test", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    assert mod.DEFAULT_SAMPLES == framing.DEFAULT_SAMPLES
-    assert mod.parse_args(["--vdb", "x.vdb", "-o", "x.png"]).samples == framing.DEFAULT_SAMPLES
-    assert mod.parse_args(["--vdb", "x.vdb", "-o", "x.png", "--preset", "desk"]).preset == "desk"

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/table_options.h"
 #include "core/preview.h"
 #include "io/atomic_output.h"
 #include "io/canvas_file.h"
@@ -22,6 +24,7 @@ namespace {
 struct PreviewCliOptions {
   std::string file, output, size;
   PreviewOptions preview;
+  std::deque<TableOption> table;  ///< paper, sun-elevation, sun-azimuth
 };
 
 float linear_to_srgb(float v) {
@@ -37,13 +40,20 @@ Runner add_preview_command(CLI::App& app, GlobalOptions& global) {
   sub->add_option("file", opt->file, ".vdb canvas")->required();
   sub->add_option("-o,--output", opt->output, "image (.png or .exr)")->required();
   sub->add_option("--size", opt->size, "image size WxH (default: one pixel per column)");
-  sub->add_option("--paper", opt->preview.paper, "paper look: white, brown, washi (addon/pencilvox/core/paper_looks.json)")->capture_default_str();
-  sub->add_option("--light-elevation", opt->preview.light_elevation_deg, "sun elevation, degrees")->capture_default_str();
-  sub->add_option("--light-azimuth", opt->preview.light_azimuth_deg, "sun azimuth, degrees counter-clockwise from +x (90 = from the far edge; 135, the default, from the upper left, as in the Cycles presets)")
-      ->capture_default_str();
+  // The sun and the paper look are the render's options (data/render_options.json),
+  // with the scan preset's sun as the default: the preview shows what a scan
+  // render would. --light-* are the names of earlier versions.
+  add_table_option(sub, opt->table, "paper");
+  add_table_option(sub, opt->table, "sun-elevation", {"--light-elevation"})
+      .option->description(render_option("sun-elevation").help.substr(0, render_option("sun-elevation").help.find(';')) +
+                            fmt::format(" (default {}: the scan preset's)", opt->preview.light_elevation_deg));
+  add_table_option(sub, opt->table, "sun-azimuth", {"--light-azimuth"});
   return [opt, &global] {
     check_output_path(opt->output);
     if (!opt->size.empty()) std::tie(opt->preview.width, opt->preview.height) = parse_size("--size", opt->size);
+    opt->preview.paper = opt->table[0].value_or_default();
+    if (opt->table[1].given()) opt->preview.light_elevation_deg = std::stof(opt->table[1].value);
+    opt->preview.light_azimuth_deg = std::stof(opt->table[2].value_or_default());
     const Drawing d = read_drawing_vdb(opt->file);
     const auto start = std::chrono::steady_clock::now();
     const PreviewImage img = render_preview(d.canvas, opt->preview);

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -17,9 +18,11 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/progress_bar.h"
+#include "cli/table_options.h"
 #include "core/document.h"
 #include "core/drawing.h"
 #include "core/error.h"
+#include "core/render_options.h"
 #include "io/atomic_output.h"
 #include "io/canvas_file.h"
 
@@ -31,12 +34,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-  std::string input, output, preset = "scan", resolution, blender, paper = "white";
-  std::string denoise_prefilter;
-  int samples = 0, seed = 0;
-  double sun_elevation = 0, sun_azimuth = 0, step_rate = 0;
-  bool layers = false, no_denoise = false;
-  CLI::Option *elevation_option = nullptr, *azimuth_option = nullptr, *seed_option = nullptr;
+  std::string input, output, blender;
+  std::deque<TableOption> table;  ///< every option of data/render_options.json, passed on as given
 };
 
 /// True if `program` names a Python interpreter (python, python3, python3.11...)
@@ -48,9 +47,28 @@ bool is_python(const std::string& program) {
   return name.find_first_not_of("0123456789.", 6) == std::string::npos;
 }
 
+/// Where the add-on's batch entry point lies beside this executable: an
+/// installed Pencilvox has it in <prefix>/share/pencilvox/addon/pencilvox/
+/// (cmake --install), and the build tree stages the same layout next to the
+/// CLI's folder (native/cli/CMakeLists.txt).
+fs::path installed_batch_script() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return exe.parent_path().parent_path() / "share" / "pencilvox" / "addon" / "pencilvox" / "batch_render.py";
+}
+
 std::string batch_script() {
-  if (const char* env = std::getenv("PENCILVOX_BATCH_SCRIPT")) return env;
-  return std::string(PENCILVOX_SOURCE_DIR) + "/addon/pencilvox/batch_render.py";
+  if (const char* env = std::getenv("PENCILVOX_BATCH_SCRIPT")) {
+    if (!fs::is_regular_file(env))
+      throw InputError(fmt::format("PENCILVOX_BATCH_SCRIPT: no such file: {}", env));
+    return env;
+  }
+  const fs::path installed = installed_batch_script();
+  if (!installed.empty() && fs::is_regular_file(installed)) return installed.string();
+  throw InputError(fmt::format("cannot find the add-on's batch_render.py (looked in {}): install Pencilvox with "
+                               "cmake --install, or set PENCILVOX_BATCH_SCRIPT to the add-on's batch_render.py",
+                               installed.empty() ? "<unknown executable folder>" : installed.string()));
 }
 
 /// Runs a program, passing its output through; returns its exit status.
@@ -76,31 +94,9 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
   CLI::App* sub = app.add_subcommand("render", "render a document or a .vdb canvas with Cycles (runs blender -b)");
   sub->add_option("input", opt->input, "drawing document (.json) or canvas (.vdb)")->required();
   sub->add_option("-o,--output", opt->output, "output image (.png or .exr)")->required();
-  sub->add_option("--preset", opt->preset,
-                  "scan (top-down, sun at 45 deg), raking (top-down, sun at 10 deg: relight with --sun-elevation and "
-                  "--sun-azimuth) or desk (the sheet on a desk, perspective camera)")
-      ->check(CLI::IsMember({"scan", "raking", "desk"}))
-      ->capture_default_str();
-  sub->add_option("--samples", opt->samples, "Cycles samples (default 8)")->check(CLI::Range(1, 65536));
-  sub->add_option("--paper", opt->paper, "paper look: white, brown, washi (addon/pencilvox/core/paper_looks.json)")
-      ->check(CLI::IsMember({"white", "brown", "washi"}))
-      ->capture_default_str();
-  opt->elevation_option = sub->add_option("--sun-elevation", opt->sun_elevation, "sun elevation, degrees (default: the preset's)")
-      ->check(CLI::Range(0.01, 90.0));
-  opt->azimuth_option = sub->add_option("--sun-azimuth", opt->sun_azimuth, "sun azimuth, degrees counter-clockwise from +x (default 135: upper left)");
-  sub->add_option("--step-rate", opt->step_rate, "Cycles volume step rate (default: 1 to 2 from the voxels per pixel)")
-      ->check(CLI::Range(0.01, 100.0));
-  sub->add_flag("--layers", opt->layers,
-                "compositing layers Scene / Paper / Pigment, film transparent, volume passes: a .exr output is a "
-                "multilayer EXR, other formats get the composite");
-  sub->add_option("--resolution", opt->resolution, "image size WxH (default: the sheet's aspect, 1 px per column up to 1600)");
-  sub->add_flag("--no-denoise", opt->no_denoise,
-                "do not denoise (default: OpenImageDenoise with the albedo and normal passes where the Blender has "
-                "it, as 4.5 and 5.0 do; Debian's 3.4 has not and renders raw with the post-filter)");
-  sub->add_option("--denoise-prefilter", opt->denoise_prefilter,
-                  "OIDN prefilter of the albedo / normal passes: ACCURATE (default), FAST or NONE")
-      ->check(CLI::IsMember({"ACCURATE", "FAST", "NONE"}));
-  opt->seed_option = sub->add_option("--seed", opt->seed, "Cycles sampling seed (default 0)");
+  // Every Cycles option is the batch script's (data/render_options.json):
+  // declared from the table, checked here, passed on as given.
+  for (const auto& o : render_options_table().options) add_table_option(sub, opt->table, o.name);
   sub->add_option("--blender", opt->blender,
                   "Blender to render with: a Blender binary (run as BLENDER -b --python batch_render.py -- ...), or a "
                   "Python interpreter whose environment has the bpy module, e.g. .venvs/bpy-4.5/bin/python (run as "
@@ -108,7 +104,7 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
                   "$BLENDER, else blender on PATH");
   return [opt, &global] {
     check_output_path(opt->output);
-    if (!opt->resolution.empty()) parse_size("--resolution", opt->resolution);
+    const std::string script = batch_script();  // before any drawing: a missing add-on fails fast
     const auto start = std::chrono::steady_clock::now();
     std::string vdb = opt->input;
     std::string temporary;
@@ -122,26 +118,20 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
       write_drawing_vdb(drawing, temporary);
       vdb = temporary;
     } else {
-      read_drawing_vdb(vdb);  // a bad file fails here, with its reason, not in Blender
+      // A bad file fails here, with its reason, not in Blender; the cheap
+      // check reads no voxels (Blender reads them next).
+      check_drawing_vdb(vdb);
     }
     const char* env_blender = std::getenv("BLENDER");
     const std::string blender = !opt->blender.empty() ? opt->blender : env_blender ? env_blender : "blender";
     std::vector<std::string> args;
     if (is_python(blender))
-      args = {blender, batch_script()};
+      args = {blender, script};
     else
-      args = {blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", batch_script(), "--"};
-    args.insert(args.end(), {"--vdb", vdb, "-o", opt->output, "--preset", opt->preset});
-    args.insert(args.end(), {"--paper", opt->paper});
-    if (opt->samples > 0) args.insert(args.end(), {"--samples", std::to_string(opt->samples)});
-    if (opt->elevation_option->count() > 0) args.insert(args.end(), {"--sun-elevation", fmt::format("{}", opt->sun_elevation)});
-    if (opt->azimuth_option->count() > 0) args.insert(args.end(), {"--sun-azimuth", fmt::format("{}", opt->sun_azimuth)});
-    if (opt->step_rate > 0) args.insert(args.end(), {"--step-rate", fmt::format("{}", opt->step_rate)});
-    if (opt->layers) args.push_back("--layers");
-    if (opt->no_denoise) args.push_back("--no-denoise");
-    if (!opt->denoise_prefilter.empty()) args.insert(args.end(), {"--denoise-prefilter", opt->denoise_prefilter});
-    if (opt->seed_option->count() > 0) args.insert(args.end(), {"--seed", std::to_string(opt->seed)});
-    if (!opt->resolution.empty()) args.insert(args.end(), {"--resolution", opt->resolution});
+      args = {blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", script, "--"};
+    args.insert(args.end(), {"--vdb", vdb, "-o", opt->output});
+    const std::vector<std::string> forwarded = forwarded_arguments(opt->table);
+    args.insert(args.end(), forwarded.begin(), forwarded.end());
     const int status = run(args);
     std::error_code ec;
     if (!temporary.empty()) fs::remove(temporary, ec);

@@ -26,16 +26,19 @@
 
 #include "core/canvas.h"
 #include "core/paper_looks.h"
+#include "core/render_options.h"
 
 namespace pencilvox {
 
 struct PreviewOptions {
   int width = 0, height = 0;       ///< 0: one pixel per column
-  std::string paper = "white";     ///< a paper look of core/paper_looks.h
-  /// The Cycles scan preset's sun (add-on core/framing.py): 45 degrees high,
-  /// from the upper left of the image.
-  float light_elevation_deg = 45;  ///< sun above the sheet
-  float light_azimuth_deg = 135;   ///< counter-clockwise from +x seen from above: 0 = from +x, 90 = from +y (the far edge)
+  std::string paper = render_option("paper").default_value.value();  ///< a paper look of core/paper_looks.h
+  /// The Cycles scan preset's sun (data/render_options.json): 45 degrees
+  /// high, from the upper left of the image.
+  float light_elevation_deg = static_cast<float>(render_preset("scan").sun_elevation_deg);  ///< sun above the sheet
+  /// Counter-clockwise from +x seen from above: 0 = from +x, 90 = from +y
+  /// (the far edge), 135 = from the upper left.
+  float light_azimuth_deg = static_cast<float>(render_options_table().sun_azimuth_deg);
 };
 
 /// Light constants, relative to the sun's irradiance on a plane facing it.

@@ -269,14 +269,28 @@ std::int64_t meta_int(const openvdb::MetaMap& meta, const std::string& path, con
   return v;
 }
 
-template <class GridT>
-typename GridT::Ptr read_grid(const VdbArchive& file, const std::string& path, const char* name,
-                              const char* type_name) {
+/// The grid's entry, from the file's descriptors: its voxels are not read.
+const VdbArchive::Grid* find_grid(const VdbArchive& file, const std::string& path, const char* name,
+                                  const char* type_name) {
   const VdbArchive::Grid* entry = file.find(name);
   if (!entry) bad_file(path, fmt::format("missing grid '{}'", name));
   if (entry->value_type != type_name)
     bad_file(path, fmt::format("grid '{}' must be of type {}, is {}", name, type_name,
                                entry->value_type.empty() ? "of an unknown type" : entry->value_type));
+  return entry;
+}
+
+// Every grid of a canvas file and its type, in the order they are read.
+constexpr std::pair<const char*, const char*> kCanvasGrids[] = {
+    {kPulp, "float"},          {kTalc, "float"},           {kPigment, "float"},
+    {kDensity, "float"},       {kPigmentK, "vec3s"},       {kPigmentS, "vec3s"},
+    {kPigmentSoluble, "float"}, {kPigmentBinder, "float"},
+};
+
+template <class GridT>
+typename GridT::Ptr read_grid(const VdbArchive& file, const std::string& path, const char* name,
+                              const char* type_name) {
+  const VdbArchive::Grid* entry = find_grid(file, path, name, type_name);
   auto grid = openvdb::gridPtrCast<GridT>(file.read_grid(*entry));
   if (!grid) bad_file(path, fmt::format("grid '{}' must be of type {}", name, type_name));
   return grid;
@@ -300,13 +314,15 @@ void check_unit_range(const float* data, std::size_t n, const char* name, const 
   if (bad) bad_file(path, fmt::format("grid '{}' has values outside [0, 1] or not finite", name));
 }
 
-}  // namespace
+/// What a canvas file's metadata says, checked: the format, the shape, the
+/// document and how many of its operations were applied.
+struct CanvasHeader {
+  CanvasShape shape;
+  std::int64_t applied = 0;
+  Json document;
+};
 
-Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
-  init_openvdb();
-  // VdbArchive checks the file's structure before OpenVDB reads it, and
-  // gives OpenVDB one grid's bytes at a time (damaged files, vdb_archive.h).
-  const VdbArchive file(path);
+CanvasHeader read_header(const VdbArchive& file, const std::string& path) {
   const openvdb::MetaMap::Ptr meta = file.metadata();
   auto format = meta->getMetadata<openvdb::StringMetadata>("pencilvox_format");
   if (!format) bad_file(path, "not a Pencilvox canvas (no 'pencilvox_format' metadata)");
@@ -320,22 +336,34 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
     bad_file(path, fmt::format("unknown format '{}'; this version reads '{}'", f, kVdbFormat));
   }
 
-  CanvasShape shape;
+  CanvasHeader header;
+  CanvasShape& shape = header.shape;
   shape.size_x = static_cast<int>(meta_int(*meta, path, "pencilvox_size_x", 1, 32768));
   shape.size_y = static_cast<int>(meta_int(*meta, path, "pencilvox_size_y", 1, 32768));
   shape.paper_depth = static_cast<int>(meta_int(*meta, path, "pencilvox_paper_depth", 1, 255));
   shape.size_z = static_cast<int>(meta_int(*meta, path, "pencilvox_size_z", shape.paper_depth, Canvas::kMaxSizeZ));
   shape.voxel_size_mm = meta_value<openvdb::FloatMetadata>(*meta, path, "pencilvox_voxel_size_mm");
   shape.solid_threshold = meta_value<openvdb::FloatMetadata>(*meta, path, "pencilvox_solid_threshold");
-  const std::int64_t applied = meta_int(*meta, path, "pencilvox_applied_operations", 0, INT64_MAX);
-  Json document;
+  header.applied = meta_int(*meta, path, "pencilvox_applied_operations", 0, INT64_MAX);
   try {
-    document = parse_json_text(meta_value<openvdb::StringMetadata>(*meta, path, "pencilvox_document"),
+    header.document = parse_json_text(meta_value<openvdb::StringMetadata>(*meta, path, "pencilvox_document"),
                                "metadata 'pencilvox_document'");
   } catch (const InputError& e) {
     bad_file(path, e.what());
   }
 
+  return header;
+}
+
+}  // namespace
+
+Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
+  init_openvdb();
+  // VdbArchive checks the file's structure before OpenVDB reads it, and
+  // gives OpenVDB one grid's bytes at a time (damaged files, vdb_archive.h).
+  const VdbArchive file(path);
+  CanvasHeader header = read_header(file, path);
+  const CanvasShape& shape = header.shape;
   const std::size_t need = Canvas::estimate_bytes(shape);
   if (need > max_bytes)
     bad_file(path, fmt::format("a {} x {} x {} canvas needs {}, more than the limit of {} (raise it with --max-memory)",
@@ -343,7 +371,7 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
                                format_bytes(max_bytes)));
   std::unique_ptr<Drawing> d;
   try {
-    d.reset(new Drawing{document, static_cast<std::size_t>(applied), Canvas(shape)});
+    d.reset(new Drawing{std::move(header.document), static_cast<std::size_t>(header.applied), Canvas(shape)});
   } catch (const InputError& e) {
     bad_file(path, e.what());
   }
@@ -410,6 +438,13 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes) {
   only_with_pigment(*pigment_binder);
   c.rebuild_height();
   return std::move(*d);
+}
+
+void check_drawing_vdb(const std::string& path) {
+  init_openvdb();
+  const VdbArchive file(path);
+  read_header(file, path);
+  for (const auto& [name, type] : kCanvasGrids) find_grid(file, path, name, type);
 }
 
 std::vector<GridSummary> list_grids(const std::string& path) {

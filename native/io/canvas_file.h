@@ -31,6 +31,13 @@ void write_pigment_vdb(const Drawing& drawing, const std::string& path);
 /// is allocated: the sizes come from the file's metadata).
 Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes = kDefaultMaxMemoryBytes);
 
+/// Checks a canvas file as cheaply as it can be checked without its voxels:
+/// the file's structure (io/vdb_archive.h), its metadata (format, shape,
+/// document) and that every grid is there with its type. Throws InputError
+/// as read_drawing_vdb does; a file it passes may still fail that deeper
+/// read (values out of range, voxels outside the canvas).
+void check_drawing_vdb(const std::string& path);
+
 struct GridSummary {
   std::string name, type;
   std::uint64_t active_voxels = 0;

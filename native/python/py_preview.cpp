@@ -25,6 +25,9 @@ std::unique_ptr<tbb::global_control>& thread_limit() {
 }  // namespace
 
 void bind_preview(py::module_& m) {
+  // The defaults are PreviewOptions', which are data/render_options.json's scan
+  // preset: the add-on's Preview shows what `pencilvox preview` and a scan render show.
+  const PreviewOptions defaults;
   m.def("preview", [](const Drawing& d, int width, int height, const std::string& paper, float elevation_deg,
                       float azimuth_deg) {
         PreviewOptions o;
@@ -38,8 +41,8 @@ void bind_preview(py::module_& m) {
         py::array_t<float> out({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(3)});
         std::copy(img.rgb.begin(), img.rgb.end(), out.mutable_data());
         return out;
-      }, py::arg("canvas"), py::arg("width") = 0, py::arg("height") = 0, py::arg("paper") = "white",
-      py::arg("light_elevation_deg") = 35.f, py::arg("light_azimuth_deg") = 135.f,
+      }, py::arg("canvas"), py::arg("width") = 0, py::arg("height") = 0, py::arg("paper") = defaults.paper,
+      py::arg("sun_elevation_deg") = defaults.light_elevation_deg, py::arg("sun_azimuth_deg") = defaults.light_azimuth_deg,
       "The native top-down preview: linear RGB float32 [row, column, 3], row 0 = the far edge (y = max), "
       "like `pencilvox preview`. width/height 0: one pixel per column.");
   m.def("paper_looks", [] { return paper_look_names(); }, "Paper colours the preview knows.");

@@ -11,34 +11,42 @@ import re
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
+from . import facts
+
 DEFAULT_WIDTH = 800          # the UI's default image width
 DEFAULT_MAX_WIDTH = 1600     # batch default: 1 px per column, at most this wide
-MAX_SIDE = 16384
 
+# The render presets and defaults: data/render_options.json, shared with the
+# CLI and the native preview (whose default sun is the scan preset's).
+_RENDER = facts.load("render_options")
+_PRESET = {p["name"]: p for p in _RENDER["presets"]}
+_OPTION = {o["name"]: o for o in _RENDER["options"]}
+PRESETS = tuple(_PRESET)
 # Scanner-like key light for "scan", grazing light for "raking" (5-15 degrees).
-SCAN_SUN_ELEVATION_DEG = 45.0
-RAKING_SUN_ELEVATION_DEG = 10.0
+SCAN_SUN_ELEVATION_DEG = _PRESET["scan"]["sun_elevation_deg"]
+RAKING_SUN_ELEVATION_DEG = _PRESET["raking"]["sun_elevation_deg"]
 # Light from the upper left of the image (-x, +y): the convention of drawings.
-DEFAULT_SUN_AZIMUTH_DEG = 135.0
+DEFAULT_SUN_AZIMUTH_DEG = _RENDER["sun_azimuth_deg"]
 
-PRESETS = ("scan", "raking", "desk")
 # "desk": the sheet on a desk in a small 3D scene, seen by a perspective
 # camera from the front, DESK_CAMERA_ELEVATION_DEG above the desk.
-DESK_SUN_ELEVATION_DEG = 40.0
+DESK_SUN_ELEVATION_DEG = _PRESET["desk"]["sun_elevation_deg"]
 DESK_CAMERA_ELEVATION_DEG = 40.0
 DESK_LENS_MM = 50.0
 DESK_SENSOR_MM = 36.0
 DESK_MARGIN = 1.5            # the frame is this many sheet widths wide
 # Batch renders: default Cycles samples and volume bounces (README, budget:
 # the pumpkin at 800 x 600 within 120 s on 2 cores).
-DEFAULT_SAMPLES = 8
+DEFAULT_SAMPLES = _OPTION["samples"]["default"]
+VOLUME_BOUNCES = _OPTION["volume-bounces"]["default"]
 MAX_STEP_RATE = 2.0
 # Sun irradiance on the sheet plane, as a fraction of the calibrated pi (a
 # white Lambertian plane = 1.0).  At 10 degrees the sunlit flanks of fibers
 # get up to ~3x the plane's irradiance: at 1.0 about half of a raking image
 # of table1-1 paper (2 px per voxel, after the reconstruction filter) is
 # clipped white; at 0.7, 13 %, with a mean of 0.87 sRGB (examples/paper).
-PRESET_IRRADIANCE = {"scan": 1.0, "raking": 0.7, "desk": 0.8}
+PRESET_IRRADIANCE = {name: p["irradiance"] for name, p in _PRESET.items()}
+MAX_SIDE = _OPTION["resolution"]["max"]
 
 
 def parse_resolution(text: str) -> Tuple[int, Optional[int]]:

@@ -7,8 +7,8 @@ from conftest import listing, run_cli
 
 
 def test_preview_paper_looks_and_light(small_canvas, tmp_path):
-    for args in (["--paper", "brown"], ["--paper", "washi", "--light-elevation", "10",
-                                        "--light-azimuth", "30"], ["--size", "64x48"]):
+    for args in (["--paper", "brown"], ["--paper", "washi", "--sun-elevation", "10",
+                                        "--sun-azimuth", "30"], ["--light-elevation", "20"], ["--size", "64x48"]):
         out = tmp_path / "p.png"
         r = run_cli("preview", small_canvas, "-o", out, *args)
         assert r.returncode == 0, r
