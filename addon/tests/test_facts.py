@@ -144,3 +144,19 @@ def test_preview_binding_defaults_are_the_scan_presets():
                       sun_azimuth_deg=framing.DEFAULT_SUN_AZIMUTH_DEG)
     assert np.array_equal(default, scan)
     assert not np.array_equal(default, pv.preview(d, sun_elevation_deg=35.0))
+
+
+def test_bl_info_version_is_the_projects():
+    """Blender reads bl_info without running the add-on (ast), so the legacy
+    add-on's version cannot be computed: it must equal project() in the
+    top-level CMakeLists.txt, the one place the version lives (the manifest,
+    the wheel, the CLI and the module take it from there)."""
+    import ast
+    import re
+    with open(os.path.join(REPO, "CMakeLists.txt")) as fh:
+        version = re.search(r"^project\(pencilvox\s+VERSION\s+([0-9.]+)", fh.read(), re.M).group(1)
+    with open(os.path.join(REPO, "addon", "pencilvox", "__init__.py")) as fh:
+        tree = ast.parse(fh.read())
+    bl_info = next(ast.literal_eval(n.value) for n in tree.body
+                   if isinstance(n, ast.Assign) and getattr(n.targets[0], "id", "") == "bl_info")
+    assert ".".join(map(str, bl_info["version"])) == version

@@ -7,7 +7,9 @@ passes every render option on in a form the batch script accepts.
 No Blender runs here: stand-in programs record their arguments.  The real
 renders through both kinds of Blender are in blender_tests/test_batch.py.
 """
+import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -16,7 +18,15 @@ import pytest
 
 from conftest import CLI, ROOT
 
-BATCH = ROOT / "addon" / "pencilvox" / "batch_render.py"
+# The batch script as the CLI finds it: where an installed Pencilvox keeps
+# the add-on, which the build tree stages beside native/cli/.
+BATCH = CLI.resolve().parent.parent / "share" / "pencilvox" / "addon" / "pencilvox" / "batch_render.py"
+TABLE = json.loads((ROOT / "data" / "render_options.json").read_text())["options"]
+# A value of each kind of option that differs from its default.
+SAMPLE_VALUES = {"preset": "raking", "samples": "3", "resolution": "64x48", "paper": "brown",
+                 "sun-elevation": "8", "sun-azimuth": "30", "step-rate": "1.5", "volume-bounces": "32",
+                 "paper-density": "20", "pigment-strength": "1.5", "smooth": "2",
+                 "denoise-prefilter": "FAST", "seed": "7", "save-blend": "scene.blend"}
 
 
 def _standin(folder, name):
@@ -110,7 +120,7 @@ def test_denoise_seed_and_prefilter_reach_the_batch_script(small_canvas, tmp_pat
     assert a.denoise is True and a.denoise_prefilter == "ACCURATE"   # the defaults
 
 
-@pytest.mark.parametrize("option", ["--no-denoise", "--seed", "--denoise-prefilter", "--blender"])
+@pytest.mark.parametrize("option", ["--" + o["name"] for o in TABLE] + ["--blender"])
 def test_help_lists_the_render_options(option):
     r = subprocess.run([str(CLI), "render", "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and option in r.stdout, r.stdout
@@ -119,6 +129,57 @@ def test_help_lists_the_render_options(option):
     assert b.returncode == 0, b
     if option != "--blender":
         assert option in b.stdout, b.stdout
+
+
+def test_every_table_option_reaches_the_batch_script(small_canvas, tmp_path):
+    """Each option of data/render_options.json that the CLI accepts arrives
+    as given, and the batch script's parser accepts it (the README's
+    `--smooth 2` once stopped at the CLI)."""
+    assert set(SAMPLE_VALUES) | {o["name"] for o in TABLE if o["type"] == "flag"} == {o["name"] for o in TABLE}
+    py = _standin(tmp_path / "bin", "python3")
+    args = []
+    for o in TABLE:
+        args += ["--" + o["name"]] if o["type"] == "flag" else ["--" + o["name"], SAMPLE_VALUES[o["name"]]]
+    r, argv = _render(tmp_path, small_canvas, "-o", tmp_path / "x.png", "--blender", py, *args)
+    assert r.returncode == 0, r
+    assert argv[1:5] == ["--vdb", str(small_canvas), "-o", str(tmp_path / "x.png")] and argv[5:] == args, argv
+    a = _batch_args(argv)
+    assert (a.smooth, a.volume_bounces, a.paper_density, a.pigment_strength, a.save_blend, a.denoise) == \
+        (2.0, 32, 20.0, 1.5, "scene.blend", False)
+
+
+def test_installed_cli_finds_the_installed_batch_script(small_canvas, tmp_path):
+    """`cmake --install` puts the CLI in bin/ and the add-on in
+    share/pencilvox/addon/: the CLI renders from there with no source tree
+    and no PENCILVOX_BATCH_SCRIPT."""
+    build = CLI.resolve().parents[2]
+    prefix = tmp_path / "prefix"
+    subprocess.run(["cmake", "--install", str(build), "--prefix", str(prefix), "--component", "cli"],
+                   check=True, capture_output=True)
+    installed = prefix / "share" / "pencilvox" / "addon" / "pencilvox" / "batch_render.py"
+    assert installed.is_file() and (installed.parent / "data" / "render_options.json").is_file()
+    py = _standin(tmp_path / "bin", "python3")
+    e = {k: v for k, v in os.environ.items() if k not in ("BLENDER", "PENCILVOX_BATCH_SCRIPT")}
+    e["ARGS_LOG"] = str(tmp_path / "args.log")
+    r = subprocess.run([str(prefix / "bin" / "pencilvox"), "render", str(small_canvas), "-o", str(tmp_path / "x.png"),
+                        "--blender", str(py), "--smooth", "2"], env=e, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r
+    argv = (tmp_path / "args.log").read_text().splitlines()
+    assert argv[0] == str(installed), argv
+    # The installed batch script parses with its installed data alone.
+    b = subprocess.run([sys.executable, str(installed), "--help"], capture_output=True, text=True)
+    assert b.returncode == 0 and "--smooth" in b.stdout, b
+
+
+def test_a_missing_batch_script_is_one_clear_error(small_canvas, tmp_path):
+    lone = tmp_path / "lone" / "bin"
+    lone.mkdir(parents=True)
+    shutil.copy(CLI, lone / "pencilvox")
+    r = subprocess.run([str(lone / "pencilvox"), "render", str(small_canvas), "-o", str(tmp_path / "x.png")],
+                       env={k: v for k, v in os.environ.items() if k != "PENCILVOX_BATCH_SCRIPT"},
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "batch_render.py" in r.stderr and "PENCILVOX_BATCH_SCRIPT" in r.stderr, r
+    assert not (tmp_path / "x.png").exists()
 
 
 def test_bad_prefilter_is_refused(small_canvas, tmp_path):
