@@ -16,11 +16,7 @@ from .core import drawing_doc as dd
 from .core import framing, gp_strokes, transfer
 
 PAPER_ITEMS = [(key,) + transfer.PAPER_LABELS[key] for key in transfer.PAPER_PRESETS]
-PRESET_ITEMS = [
-    ("scan", "Scan", "Top-down orthographic camera, scanner-like light (45 degrees)"),
-    ("raking", "Raking light", "Top-down orthographic camera, grazing sun (10 degrees) shows the relief"),
-    ("desk", "On a desk", "The sheet on a desk in a small 3D scene, perspective camera"),
-]
+PRESET_ITEMS = framing.PRESET_LABELS   # data/render_options.json
 SHEET_PRESET_ITEMS = [(name, label, "%s (preset sheet %d x %d)" % (desc, size[0], size[1]))
                       for name, label, size, desc in dd.PAPER_PRESETS]
 PIGMENT_ITEMS = [(n, n.replace("_", " ").title(), "Curtis et al. 1997 Kubelka-Munk coefficients")
@@ -54,7 +50,7 @@ class PencilvoxTalc(bpy.types.PropertyGroup):
 
 
 class PencilvoxPaper(bpy.types.PropertyGroup):
-    preset: bpy.props.EnumProperty(name="Preset", items=SHEET_PRESET_ITEMS, default="table1-1",
+    preset: bpy.props.EnumProperty(name="Preset", items=SHEET_PRESET_ITEMS, default=dd.DEFAULT_PRESET,
                                    description="Paper microstructure (Takagi et al. 1999, Table 1)")
     size_x: bpy.props.IntProperty(name="Width", min=8, max=32768, default=512, subtype='PIXEL',
                                   description="Sheet width in voxels")
@@ -221,7 +217,7 @@ class PencilvoxSettings(bpy.types.PropertyGroup):
     pigment_strength: bpy.props.FloatProperty(
         name="Pigment strength", min=0.0, soft_max=10.0, default=1.0,
         description="Multiplier on the Kubelka-Munk K and S of the pigment")
-    preset: bpy.props.EnumProperty(name="Preset", items=PRESET_ITEMS, default="scan")
+    preset: bpy.props.EnumProperty(name="Preset", items=PRESET_ITEMS, default=framing.PRESETS[0])
     sun_azimuth: bpy.props.FloatProperty(
         name="Sun azimuth", subtype='ANGLE', default=math.radians(framing.DEFAULT_SUN_AZIMUTH_DEG),
         description="Direction the light comes from, counter-clockwise from +X")

@@ -7,6 +7,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "core/paper_params.h"
 #include "cli/progress_bar.h"
 #include "core/document.h"
 #include "core/drawing.h"
@@ -31,7 +32,7 @@ std::pair<int, int> parse_size(const std::string& flag, const std::string& text)
 
 namespace {
 struct PaperOptions {
-  std::string preset = "table1-1", size, output;
+  std::string preset = paper_presets().front().name, size, output;
   int depth = 0;
   std::int64_t seed = 1;
   double voxel_size_mm = 0;
@@ -41,12 +42,16 @@ struct PaperOptions {
 Runner add_paper_command(CLI::App& app, GlobalOptions& global) {
   auto opt = std::make_shared<PaperOptions>();
   CLI::App* sub = app.add_subcommand("paper", "generate a blank sheet of paper and save it as .vdb");
-  sub->add_option("--preset", opt->preset, "paper preset: table1-1, table1-2, table1-3, demo, small")
+  std::vector<std::string> presets;  // data/paper_presets.json's
+  for (const auto& p : paper_presets()) presets.push_back(p.name);
+  sub->add_option("--preset", opt->preset, "paper preset (data/paper_presets.json)")
+      ->check(CLI::IsMember(presets))
       ->capture_default_str();
   sub->add_option("--size", opt->size, "sheet size in voxels, WxH (default: the preset's)");
   sub->add_option("--depth", opt->depth, "paper layers (default: the preset's)");
   sub->add_option("--seed", opt->seed, "random seed")->capture_default_str();
-  sub->add_option("--voxel-size", opt->voxel_size_mm, "voxel size in mm (default 0.02)");
+  sub->add_option("--voxel-size", opt->voxel_size_mm,
+                  fmt::format("voxel size in mm (default {})", paper_presets().front().params.voxel_size_mm));
   sub->add_option("-o,--output", opt->output, "output .vdb file")->required();
   return [opt, &global] {
     Json doc = paper_document(opt->preset, static_cast<std::uint64_t>(std::max<std::int64_t>(0, opt->seed)));

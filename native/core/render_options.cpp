@@ -25,7 +25,6 @@ RenderOptionsTable parse() {
   for (const auto& p : j.at("presets"))
     t.presets.push_back({p.at("name").get<std::string>(), p.at("description").get<std::string>(),
                          p.at("sun_elevation_deg").get<double>(), p.at("irradiance").get<double>()});
-  t.default_preset = j.at("default_preset").get<std::string>();
   t.sun_azimuth_deg = j.at("sun_azimuth_deg").get<double>();
   for (const auto& o : j.at("options")) {
     RenderOption opt;

@@ -31,7 +31,6 @@ struct RenderOption {
 
 struct RenderOptionsTable {
   std::vector<RenderPreset> presets;
-  std::string default_preset;
   double sun_azimuth_deg = 0;
   std::vector<RenderOption> options;
 };

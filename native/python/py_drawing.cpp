@@ -51,7 +51,7 @@ void bind_drawing(py::module_& m) {
         const Document parsed = parse_document_json(doc);
         py::gil_scoped_release release;
         return new Drawing(make_paper(parsed, sink_of(progress)));
-      }, py::arg("preset") = "table1-1", py::arg("size") = py::none(), py::arg("depth") = py::none(),
+      }, py::arg("preset") = paper_presets().front().name, py::arg("size") = py::none(), py::arg("depth") = py::none(),
       py::arg("seed") = 1, py::arg("progress") = nullptr, py::return_value_policy::take_ownership,
       "A blank sheet from a paper preset.");
 

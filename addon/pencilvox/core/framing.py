@@ -22,6 +22,8 @@ _RENDER = facts.load("render_options")
 _PRESET = {p["name"]: p for p in _RENDER["presets"]}
 _OPTION = {o["name"]: o for o in _RENDER["options"]}
 PRESETS = tuple(_PRESET)
+# name, label, description of each preset (the sidebar's list)
+PRESET_LABELS = [(p["name"], p["label"], p["description"]) for p in _RENDER["presets"]]
 # Scanner-like key light for "scan", grazing light for "raking" (5-15 degrees).
 SCAN_SUN_ELEVATION_DEG = _PRESET["scan"]["sun_elevation_deg"]
 RAKING_SUN_ELEVATION_DEG = _PRESET["raking"]["sun_elevation_deg"]
