@@ -114,6 +114,11 @@ def _slot_index(ob, mat):
     return len(ob.material_slots) - 1
 
 
+def select_tool_material(ob, tool):
+    """Make the material of ``tool`` ("water" or "eraser") the drawing's active one."""
+    ob.active_material_index = _slot_index(ob, _gp_material(*TOOL_MATERIALS[tool]))
+
+
 def sync_palette_materials(scene):
     """Give every palette pencil its material on the drawing (color follows the palette)."""
     ob = find_drawing(scene)

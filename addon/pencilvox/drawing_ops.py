@@ -92,8 +92,7 @@ def use_tool(context, tool):
     if tool == "pencil":
         drawing.select_active_pencil(scene)
     else:
-        mat = drawing._gp_material(*drawing.TOOL_MATERIALS[tool])
-        ob.active_material_index = drawing._slot_index(ob, mat)
+        drawing.select_tool_material(ob, tool)
     return layer
 
 
