@@ -52,18 +52,15 @@ def set_native(module):
 if bpy is not None:
     if "operators" in locals():  # add-on re-enabled / F3 "Reload Scripts"
         import importlib
-        for _m in (properties, prefs, shading, volumes, scene_setup, operators, drawing,  # noqa: F821
-                   drawing_ops, bake, ui):  # noqa: F821
+        for _m in (properties, prefs, shading, volumes, scene_setup, drawing,  # noqa: F821
+                   preview, bake, operators, drawing_ops, ui):  # noqa: F821
             importlib.reload(_m)
-    from . import properties, prefs, shading, volumes, scene_setup, operators, drawing, drawing_ops, bake, ui
+    from . import (properties, prefs, shading, volumes, scene_setup, drawing, preview, bake,
+                   operators, drawing_ops, ui)
     from bpy.app.handlers import persistent
 
-    classes = (properties.CLASSES + [
-        prefs.PencilvoxPreferences,
-        operators.PENCILVOX_OT_import_vdb,
-        operators.PENCILVOX_OT_reload_vdb,
-        operators.PENCILVOX_OT_setup_render,
-    ] + drawing_ops.CLASSES + bake.CLASSES + ui.CLASSES)
+    classes = (properties.CLASSES + [prefs.PencilvoxPreferences]
+               + operators.CLASSES + drawing_ops.CLASSES + ui.CLASSES)
 
     @persistent
     def _on_load(_dummy=None):

@@ -1,11 +1,23 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Operators: import a canvas, reload it, set up a render preset."""
+"""The operators of the canvas: import a .vdb, reload it, bake the drawing
+(modal, Esc cancels), cancel the bake, rebuild the canvas, preview, set up
+the render and render.
+
+Where operators live: an operator is a thin bpy.types.Operator that reads
+its properties, calls the module holding the work (bake, volumes, preview,
+scene_setup, drawing) and reports; those modules define no operator.  The
+operators of the canvas (the baked or imported volumes, their preview and
+render) are here; those of the Grease Pencil drawing and its .json document
+in drawing_ops.py.  addon/tests/test_module_boundaries.py checks that no
+other module defines one.
+"""
+import json
 import math
 
 import bpy
 from bpy_extras.io_utils import ImportHelper
 
-from . import scene_setup, volumes
+from . import bake, preview, scene_setup, volumes
 from .core import framing
 from .core.canvas_info import CanvasFileError
 
@@ -94,6 +106,212 @@ class PENCILVOX_OT_setup_render(bpy.types.Operator):
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
         return {'FINISHED'}
+
+
+# -- the bake --------------------------------------------------------------------
+
+def _redraw(context):
+    for window in context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type in ('VIEW_3D', 'STATUSBAR', 'IMAGE_EDITOR'):
+                area.tag_redraw()
+
+
+class PENCILVOX_OT_bake(bpy.types.Operator):
+    """Apply the new strokes to the canvas in the background (Esc cancels and keeps the previous result)"""
+    bl_idname = "pencilvox.bake"
+    bl_label = "Bake"
+    bl_options = {'REGISTER'}
+
+    _timer = None
+
+    @classmethod
+    def poll(cls, context):
+        return bake.running_job() is None and context.scene is not None
+
+    def _prepare(self, context):
+        try:
+            self.job, self.ledger = bake.prepare(context)
+        except bake.BakeError as exc:
+            context.scene.pencilvox.bake.status = str(exc)
+            self.report({'ERROR'}, str(exc))
+            return False
+        return True
+
+    def execute(self, context):
+        if not self._prepare(context):
+            return {'CANCELLED'}
+        self.job.run()
+        level, msg = bake.finish(context, self.job, self.ledger)
+        self.report({level}, msg)
+        return {'FINISHED'} if level != 'ERROR' else {'CANCELLED'}
+
+    def invoke(self, context, event):
+        if not self._prepare(context):
+            return {'CANCELLED'}
+        if self.job.plan.kind == "none":
+            self.job.run()
+            level, msg = bake.finish(context, self.job, self.ledger)
+            self.report({level}, msg)
+            return {'FINISHED'}
+        s = context.scene.pencilvox
+        s.bake.is_baking = True
+        s.bake.progress = 0.0
+        s.bake.status = "Baking (%s)" % self.job.plan.reason
+        bake.set_running(self.job)
+        self.job.start()
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        self._status(context)
+        return {'RUNNING_MODAL'}
+
+    def _status(self, context):
+        _stage, fraction, line = self.job.status()
+        s = context.scene.pencilvox
+        s.bake.progress = 100.0 * fraction
+        text = "Pencilvox bake: %s (%d %%)   Esc: cancel" % (line, int(100 * fraction))
+        if self.job.progress.cancelled:
+            text = "Pencilvox bake: cancelling..."
+        s.bake.status = text
+        if context.workspace is not None:
+            context.workspace.status_text_set(text)
+        _redraw(context)
+
+    def modal(self, context, event):
+        try:
+            if event.type == 'ESC' and event.value == 'PRESS':
+                self.job.cancel()
+                self._status(context)
+                return {'RUNNING_MODAL'}
+            if event.type != 'TIMER':
+                return {'PASS_THROUGH'}
+            if not self.job.finished:
+                self._status(context)
+                return {'PASS_THROUGH'}
+            return self._end(context)
+        except Exception as exc:   # never leave a bake running without its operator
+            self.job.cancel()
+            self.job.error = self.job.error or "%s: %s" % (type(exc).__name__, exc)
+            return self._end(context)
+
+    def _end(self, context):
+        self.job.wait()
+        context.window_manager.event_timer_remove(self._timer)
+        self._timer = None
+        bake.set_running(None)
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+        level, msg = bake.finish(context, self.job, self.ledger)
+        self.report({level}, msg)
+        _redraw(context)
+        return {'FINISHED'} if level == 'INFO' else {'CANCELLED'}
+
+    def cancel(self, context):   # Blender closes the window / loads a file
+        self.job.cancel()
+        self.job.wait()
+        if self._timer is not None:
+            context.window_manager.event_timer_remove(self._timer)
+        bake.set_running(None)
+        context.scene.pencilvox.bake.is_baking = False
+
+
+class PENCILVOX_OT_bake_cancel(bpy.types.Operator):
+    """Stop the running bake; the previous result is kept"""
+    bl_idname = "pencilvox.bake_cancel"
+    bl_label = "Cancel Bake"
+
+    @classmethod
+    def poll(cls, context):
+        return bake.running_job() is not None
+
+    def execute(self, context):
+        bake.running_job().cancel()
+        return {'FINISHED'}
+
+
+class PENCILVOX_OT_restore_canvas(bpy.types.Operator):
+    """Rebuild the canvas from the document of the last bake (same voxels) when its cache is missing"""
+    bl_idname = "pencilvox.restore_canvas"
+    bl_label = "Rebuild Canvas"
+    bl_options = {'REGISTER'}
+
+    @classmethod
+    def poll(cls, context):
+        return bake.running_job() is None and bool(context.scene.pencilvox.bake.baked_document)
+
+    def execute(self, context):
+        s = context.scene.pencilvox
+        try:
+            job, _ledger = bake.prepare(context, json.loads(s.bake.baked_document))
+        except (bake.BakeError, ValueError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        if job.plan.kind == "none":    # the canvas is there: just (re)load the volumes
+            try:
+                volumes.update_volumes(context, job.cache_dir, True)
+            except (CanvasFileError, ValueError) as exc:
+                self.report({'ERROR'}, str(exc))
+                return {'CANCELLED'}
+            s.bake.status = "Canvas loaded from %s" % job.cache_dir
+            self.report({'INFO'}, s.bake.status)
+            return {'FINISHED'}
+        job.run()
+        level, msg = bake.finish(context, job, None)
+        self.report({level}, msg)
+        return {'FINISHED'} if level == 'INFO' else {'CANCELLED'}
+
+
+# -- preview and render ----------------------------------------------------------
+
+class PENCILVOX_OT_preview(bpy.types.Operator):
+    """Native top-down preview of the baked canvas (instant), shown in an Image Editor"""
+    bl_idname = "pencilvox.preview"
+    bl_label = "Preview"
+
+    @classmethod
+    def poll(cls, context):
+        return bake.running_job() is None
+
+    def execute(self, context):
+        try:
+            img = bake.preview_image(context)
+        except (bake.BakeError, ValueError, RuntimeError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        preview.show_in_image_editor(context, img)
+        self.report({'INFO'}, "Preview %d x %d" % tuple(img.size))
+        return {'FINISHED'}
+
+
+class PENCILVOX_OT_render(bpy.types.Operator):
+    """Set up camera, light and Cycles for the canvas (render preset) and render it"""
+    bl_idname = "pencilvox.render"
+    bl_label = "Render"
+
+    @classmethod
+    def poll(cls, context):
+        s = context.scene.pencilvox
+        return bake.running_job() is None and s.paper_object is not None
+
+    def execute(self, context):
+        s = context.scene.pencilvox
+        try:
+            _apply(context.scene, s.paper_object, s)
+        except (CanvasFileError, ValueError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        if not bpy.app.background:
+            bpy.ops.render.render('INVOKE_DEFAULT')
+        self.report({'INFO'}, "Rendering %d samples, %s" % (
+            context.scene.cycles.samples,
+            "denoised (OpenImageDenoise)" if context.scene.cycles.use_denoising else "not denoised"))
+        return {'FINISHED'}
+
+
+CLASSES = [PENCILVOX_OT_import_vdb, PENCILVOX_OT_reload_vdb, PENCILVOX_OT_setup_render,
+           PENCILVOX_OT_bake, PENCILVOX_OT_bake_cancel, PENCILVOX_OT_restore_canvas,
+           PENCILVOX_OT_preview, PENCILVOX_OT_render]
 
 
 def menu_func_import(self, context):

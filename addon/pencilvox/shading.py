@@ -379,6 +379,33 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     return mat
 
 
+def build_pigment_material(name, voxel_size_m, strength=1.0):
+    """A new pigment-only material "<name> Pencilvox Pigment" (the bake's
+    pigment volume: its paper is an object of its own)."""
+    mat = bpy.data.materials.new(name + " Pencilvox Pigment")
+    mat["pencilvox_material"] = 1
+    if bpy.app.version < (5, 0, 0):     # always on from 5.0 (use_nodes deprecated)
+        mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.clear()
+    out = nodes.new("ShaderNodeOutputMaterial")
+    out.target = 'CYCLES'
+    out.location = (500, 0)
+    v_inv = nodes.new("ShaderNodeValue")
+    v_inv.name = NODE_PREFIX + "inv_voxel_size"
+    v_inv.outputs[0].default_value = optics.per_voxel_to_density(1.0, voxel_size_m)
+    v_inv.location = (-400, 200)
+    a_k = _attribute(nodes, "pigment_k", (-600, 0))
+    a_s = _attribute(nodes, "pigment_s", (-600, -200))
+    g = _group_node(nodes, pigment_group(), PIGMENT_NODE, (-100, 0))
+    links.new(a_k.outputs["Vector"], g.inputs["K"])
+    links.new(a_s.outputs["Vector"], g.inputs["S"])
+    g.inputs["Strength"].default_value = float(strength)
+    links.new(v_inv.outputs[0], g.inputs["Inverse Voxel Size"])
+    links.new(g.outputs["Volume"], out.inputs["Volume"])
+    return mat
+
+
 def set_voxel_size(mat, voxel_size_m):
     """Update the 1 / voxel size factor of an existing canvas material."""
     mat.node_tree.nodes[NODE_PREFIX + "inv_voxel_size"].outputs[0].default_value = 1.0 / voxel_size_m

@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Pencilvox .vdb files as Blender volume objects.
+"""Pencilvox .vdb files as Blender volume objects: an imported canvas
+(``import_canvas``), the bake's paper and pigment objects (``update_volumes``)
+and their reload after the solver rewrote a file (``reload_canvas``).
 
 The grids' transform is already in metres (voxel_size_mm / 1000), so the object
 keeps location 0 and scale 1 and the sheet has its real size.  The canvas
@@ -12,11 +14,14 @@ import sys
 
 import bpy
 
+from .core import bake_job
 from .core import canvas_info as ci
 from .core import cycles_workaround
 from .core.canvas_info import CanvasFileError
 
 PROP_KEYS = ("size_x", "size_y", "size_z", "voxel_size_mm")
+PAPER_OBJECT = "Pencilvox Paper"         # the bake's objects (update_volumes)
+PIGMENT_OBJECT = "Pencilvox Pigment"
 
 
 class VolumeLoadError(CanvasFileError):
@@ -111,6 +116,33 @@ def volume_data_name(base, info, exclude=None):
     return cycles_workaround.safe_volume_name(base, info.voxel_size_m, info.active_dims, taken)
 
 
+def path_for_blend(path):
+    """A //relative path when the .blend is saved (the cache moves with it)."""
+    if bpy.data.filepath:
+        try:
+            return bpy.path.relpath(path)
+        except ValueError:   # another drive
+            return path
+    return path
+
+
+def _new_volume(name, info, filepath):
+    """A Volume datablock showing ``filepath`` at full precision in object space."""
+    vol = bpy.data.volumes.new(volume_data_name(name, info))
+    vol.filepath = filepath
+    vol.render.precision = 'FULL'
+    vol.render.space = 'OBJECT'
+    return vol
+
+
+def _link_object(name, vol, collection, tag):
+    """A new object ``name`` holding ``vol``, marked with the ID property ``tag``, in ``collection``."""
+    ob = bpy.data.objects.new(name, vol)
+    ob[tag] = True
+    collection.objects.link(ob)
+    return ob
+
+
 def import_canvas(filepath, collection=None, name=None, material=True, **shading_options):
     """Import a Pencilvox .vdb as a volume object; returns (object, CanvasInfo).
 
@@ -125,17 +157,14 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
         raise CanvasFileError("%s has no %s grid: not a Pencilvox canvas"
                               % (filepath, " / ".join(missing)))
     name = name or os.path.splitext(os.path.basename(filepath))[0]
-    vol = bpy.data.volumes.new(volume_data_name(name, info))
+    vol = _new_volume(name, info, filepath)
     try:
-        vol.filepath = filepath
         _load_grids(vol, filepath)
         loaded = {g.name for g in vol.grids}
         missing = [g for g in ci.PAPER_GRIDS if g not in loaded]
         if missing:
             raise VolumeLoadError("Blender sees no %s grid in %s" % (" / ".join(missing), filepath))
         store_info(vol, info)
-        vol.render.precision = 'FULL'
-        vol.render.space = 'OBJECT'
         if material:
             from . import shading
             mat = shading.build_canvas_material(name, info.voxel_size_m,
@@ -146,9 +175,7 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
     except Exception:
         bpy.data.volumes.remove(vol)
         raise
-    ob = bpy.data.objects.new(name, vol)
-    ob["pencilvox_canvas"] = True
-    (collection or bpy.context.scene.collection).objects.link(ob)
+    ob = _link_object(name, vol, collection or bpy.context.scene.collection, "pencilvox_canvas")
     return ob, info
 
 
@@ -195,15 +222,19 @@ def _fresh_alias(src):
     return alias
 
 
-def reload_canvas(ob, view_layer=None):
+def reload_canvas(ob, view_layer=None, filepath=None):
     """Reload a rewritten .vdb (TOOLCHAIN): clear filepath, update, set back, load.
 
     unload()/load() alone keeps the old voxels in Blender 3.4; in 4.2+ the
     path itself is cached (FILE_CACHE_KEEPS_PATHS), so the file is read
     through a fresh alias.  Updates the pencilvox_* properties from the file's
-    metadata.
+    metadata.  ``filepath``: the volume shows this file from now on (//relative
+    when the .blend is saved).
     """
     vol = ob.data
+    if filepath is not None:
+        vol.pop(SOURCE_KEY, None)
+        vol.filepath = path_for_blend(filepath)
     path = vol.get(SOURCE_KEY) or vol.filepath
     abspath = source_path(vol)
     ensure_openvdb_module()
@@ -231,3 +262,45 @@ def reload_canvas(ob, view_layer=None):
         vol.name = volume_data_name(vol.name, info, exclude=vol)
     view_layer.update()
     return info
+
+
+# -- the bake's volumes ---------------------------------------------------------
+
+def update_volumes(context, cache, paper_rewritten=True):
+    """Create or reload the paper and pigment volume objects of the scene
+    from the bake's cache folder ``cache``."""
+    from . import shading
+    scene, s = context.scene, context.scene.pencilvox
+    canvas_path, pigment_path = bake_job.canvas_paths(cache)
+    info = ci.read_canvas_info(canvas_path)
+    vs = info.voxel_size_m
+    view_layer = context.view_layer
+    paper = s.paper_object if s.paper_object is not None and s.paper_object.name in scene.objects else None
+    if paper is None:
+        mat = shading.build_canvas_material(PAPER_OBJECT, vs, paper=s.paper, paper_density=s.paper_density,
+                                            solid_threshold=info.solid_threshold, has_pigment=False)
+        vol = _new_volume(PAPER_OBJECT, info, path_for_blend(canvas_path))
+        vol.materials.append(mat)
+        paper = _link_object(PAPER_OBJECT, vol, scene.collection, "pencilvox_canvas")
+        s.paper_object = paper
+        _load_grids(paper.data, canvas_path)
+    elif paper_rewritten or source_path(paper.data) != os.path.abspath(canvas_path):
+        reload_canvas(paper, view_layer, filepath=canvas_path)
+        for mat in paper.data.materials:
+            if mat is not None and mat.node_tree is not None:
+                node = mat.node_tree.nodes.get(shading.NODE_PREFIX + "inv_voxel_size")
+                if node is not None:
+                    node.outputs[0].default_value = 1.0 / vs
+    store_info(paper.data, info)
+    pig = s.pigment_object if s.pigment_object is not None and s.pigment_object.name in scene.objects else None
+    if pig is None:
+        mat = shading.build_pigment_material(PIGMENT_OBJECT, vs, s.pigment_strength)
+        vol = _new_volume(PIGMENT_OBJECT, info, path_for_blend(pigment_path))
+        vol.materials.append(mat)
+        pig = _link_object(PIGMENT_OBJECT, vol, scene.collection, "pencilvox_pigment")
+        s.pigment_object = pig
+        _load_grids(pig.data, pigment_path)
+    else:
+        reload_canvas(pig, view_layer, filepath=pigment_path)
+    view_layer.update()
+    return paper, pig

@@ -110,7 +110,7 @@ def redraw():
 
 
 def steps():
-    from pencilvox import bake, ui
+    from pencilvox import bake, preview, ui
     from pencilvox.core import bake_job
 
     scene = bpy.context.scene
@@ -305,7 +305,7 @@ def steps():
     # -- 5. preview in an Image Editor
     with override():
         r = bpy.ops.pencilvox.preview()
-    img = bpy.data.images.get(bake.PREVIEW_IMAGE)
+    img = bpy.data.images.get(preview.PREVIEW_IMAGE)
     editors = [a for a in window().screen.areas if a.type == 'IMAGE_EDITOR']
     check("preview shown in an Image Editor", r == {'FINISHED'} and img is not None and editors
           and editors[0].spaces.active.image == img, r)

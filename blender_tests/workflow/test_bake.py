@@ -193,13 +193,13 @@ def test_reopen_restores_and_rebuilds(sheet, pv, tmp_path):
 
 
 def test_preview_image(sheet, pv):
-    from pencilvox import bake
+    from pencilvox import preview
     with pytest.raises(RuntimeError, match="Bake first"):
         bpy.ops.pencilvox.preview()
     _strokes(sheet, 4, 8, red_material())
     bpy.ops.pencilvox.bake()
     assert bpy.ops.pencilvox.preview() == {'FINISHED'}
-    img = bpy.data.images[bake.PREVIEW_IMAGE]
+    img = bpy.data.images[preview.PREVIEW_IMAGE]
     assert tuple(img.size) == (96, 64)
     px = np.empty(96 * 64 * 4, np.float32)
     img.pixels.foreach_get(px)
