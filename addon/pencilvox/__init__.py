@@ -52,10 +52,10 @@ def set_native(module):
 if bpy is not None:
     if "operators" in locals():  # add-on re-enabled / F3 "Reload Scripts"
         import importlib
-        for _m in (properties, prefs, shading, volumes, scene_setup, drawing,  # noqa: F821
+        for _m in (reporting, properties, prefs, shading, volumes, scene_setup, drawing,  # noqa: F821
                    preview, bake, operators, drawing_ops, ui):  # noqa: F821
             importlib.reload(_m)
-    from . import (properties, prefs, shading, volumes, scene_setup, drawing, preview, bake,
+    from . import (reporting, properties, prefs, shading, volumes, scene_setup, drawing, preview, bake,
                    operators, drawing_ops, ui)
     from bpy.app.handlers import persistent
 

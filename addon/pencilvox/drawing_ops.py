@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Operators of the drawing: create it, pick a tool, the palette, and the
-drawing document's import / export (File menu)."""
+drawing document's import / export (File menu).
+
+The operators of the Grease Pencil drawing and its .json document are here,
+those of the canvas in operators.py (its docstring has the rule); failures
+are reported through reporting.py."""
 import json
 import os
 
@@ -11,6 +15,7 @@ from . import drawing, native
 from .core import drawing_doc as dd
 from .core import gp_strokes as gs
 from .gpencil import api as gp
+from .reporting import OperatorFailure, fail_on, reports_failure
 
 
 def _view3d(context):
@@ -108,10 +113,10 @@ class PENCILVOX_OT_use_tool(bpy.types.Operator):
     def poll(cls, context):
         return drawing.find_drawing(context.scene) is not None
 
+    @reports_failure
     def execute(self, context):
         if use_tool(context, self.tool) is None:
-            self.report({'ERROR'}, "The drawing has no %s layer" % gs.LAYER_NAMES[self.tool])
-            return {'CANCELLED'}
+            raise OperatorFailure("The drawing has no %s layer" % gs.LAYER_NAMES[self.tool])
         return {'FINISHED'}
 
 
@@ -197,8 +202,10 @@ class PENCILVOX_OT_import_document(bpy.types.Operator, ImportHelper):
     filename_ext = ".json"
     filter_glob: bpy.props.StringProperty(default="*.json", options={'HIDDEN'})
 
+    @reports_failure
     def execute(self, context):
-        try:
+        with fail_on(OSError, ValueError,
+                     message=lambda exc: "%s: %s" % (os.path.basename(self.filepath), exc)):
             with open(self.filepath, encoding="utf-8") as f:
                 text = f.read()
             doc = json.loads(text)
@@ -207,9 +214,6 @@ class PENCILVOX_OT_import_document(bpy.types.Operator, ImportHelper):
                 pv.validate_document(text)
             elif not isinstance(doc, dict) or doc.get("format") != dd.FORMAT:
                 raise ValueError("format: not a %s document" % dd.FORMAT)
-        except (OSError, ValueError) as exc:
-            self.report({'ERROR'}, "%s: %s" % (os.path.basename(self.filepath), exc))
-            return {'CANCELLED'}
         apply_document(context, doc)
         self.report({'INFO'}, "Imported %d operations from %s"
                     % (len(doc.get("operations", [])), os.path.basename(self.filepath)))
@@ -224,17 +228,15 @@ class PENCILVOX_OT_export_document(bpy.types.Operator, ExportHelper):
     filename_ext = ".json"
     filter_glob: bpy.props.StringProperty(default="*.json", options={'HIDDEN'})
 
+    @reports_failure
     def execute(self, context):
-        try:
+        with fail_on(OSError, ValueError):
             doc, _ledger = drawing.build_document(context.scene)
             text = json.dumps(doc, indent=1, allow_nan=False)
             tmp = self.filepath + ".tmp-%d" % os.getpid()
             with open(tmp, "w", encoding="utf-8") as f:
                 f.write(text + "\n")
             os.replace(tmp, self.filepath)
-        except (OSError, ValueError) as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         self.report({'INFO'}, "Exported %d operations to %s"
                     % (len(doc["operations"]), os.path.basename(self.filepath)))
         return {'FINISHED'}

@@ -9,7 +9,8 @@ scene_setup, drawing) and reports; those modules define no operator.  The
 operators of the canvas (the baked or imported volumes, their preview and
 render) are here; those of the Grease Pencil drawing and its .json document
 in drawing_ops.py.  addon/tests/test_module_boundaries.py checks that no
-other module defines one.
+other module defines one.  Failures are reported through reporting.py
+(``@reports_failure`` and ``with fail_on(...)``).
 """
 import json
 import math
@@ -20,6 +21,7 @@ from bpy_extras.io_utils import ImportHelper
 from . import bake, preview, scene_setup, volumes
 from .core import framing
 from .core.canvas_info import CanvasFileError
+from .reporting import OperatorFailure, fail_on, reports_failure
 
 
 class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
@@ -34,16 +36,14 @@ class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
         name="Set up render", default=True,
         description="Camera, light and Cycles settings of the scene's Pencilvox preset")
 
+    @reports_failure
     def execute(self, context):
         settings = context.scene.pencilvox
-        try:
+        with fail_on(CanvasFileError, ValueError):
             ob, info = volumes.import_canvas(
                 self.filepath, collection=context.collection, paper=settings.paper,
                 paper_density=settings.paper_density,
                 pigment_strength=settings.pigment_strength)
-        except (CanvasFileError, ValueError) as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         for other in context.view_layer.objects:
             other.select_set(False)
         ob.select_set(True)
@@ -78,12 +78,10 @@ class PENCILVOX_OT_reload_vdb(bpy.types.Operator):
     def poll(cls, context):
         return volumes.is_canvas(context.active_object)
 
+    @reports_failure
     def execute(self, context):
-        try:
+        with fail_on(CanvasFileError):
             info = volumes.reload_canvas(context.active_object, context.view_layer)
-        except CanvasFileError as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         self.report({'INFO'}, "Reloaded: " + info.describe())
         return {'FINISHED'}
 
@@ -98,13 +96,11 @@ class PENCILVOX_OT_setup_render(bpy.types.Operator):
     def poll(cls, context):
         return volumes.find_canvas(context.scene) is not None
 
+    @reports_failure
     def execute(self, context):
         ob = volumes.find_canvas(context.scene)
-        try:
+        with fail_on(CanvasFileError, ValueError):
             _apply(context.scene, ob, context.scene.pencilvox)
-        except (CanvasFileError, ValueError) as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         return {'FINISHED'}
 
 
@@ -130,25 +126,25 @@ class PENCILVOX_OT_bake(bpy.types.Operator):
         return bake.running_job() is None and context.scene is not None
 
     def _prepare(self, context):
+        """The job of the next bake; a BakeError fails the operator, its message
+        also in the panel."""
         try:
             self.job, self.ledger = bake.prepare(context)
         except bake.BakeError as exc:
             context.scene.pencilvox.bake.status = str(exc)
-            self.report({'ERROR'}, str(exc))
-            return False
-        return True
+            raise OperatorFailure(str(exc)) from exc
 
+    @reports_failure
     def execute(self, context):
-        if not self._prepare(context):
-            return {'CANCELLED'}
+        self._prepare(context)
         self.job.run()
         level, msg = bake.finish(context, self.job, self.ledger)
         self.report({level}, msg)
         return {'FINISHED'} if level != 'ERROR' else {'CANCELLED'}
 
+    @reports_failure
     def invoke(self, context, event):
-        if not self._prepare(context):
-            return {'CANCELLED'}
+        self._prepare(context)
         if self.job.plan.kind == "none":
             self.job.run()
             level, msg = bake.finish(context, self.job, self.ledger)
@@ -240,19 +236,14 @@ class PENCILVOX_OT_restore_canvas(bpy.types.Operator):
     def poll(cls, context):
         return bake.running_job() is None and bool(context.scene.pencilvox.bake.baked_document)
 
+    @reports_failure
     def execute(self, context):
         s = context.scene.pencilvox
-        try:
+        with fail_on(bake.BakeError, ValueError):
             job, _ledger = bake.prepare(context, json.loads(s.bake.baked_document))
-        except (bake.BakeError, ValueError) as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         if job.plan.kind == "none":    # the canvas is there: just (re)load the volumes
-            try:
+            with fail_on(CanvasFileError, ValueError):
                 volumes.update_volumes(context, job.cache_dir, True)
-            except (CanvasFileError, ValueError) as exc:
-                self.report({'ERROR'}, str(exc))
-                return {'CANCELLED'}
             s.bake.status = "Canvas loaded from %s" % job.cache_dir
             self.report({'INFO'}, s.bake.status)
             return {'FINISHED'}
@@ -273,12 +264,10 @@ class PENCILVOX_OT_preview(bpy.types.Operator):
     def poll(cls, context):
         return bake.running_job() is None
 
+    @reports_failure
     def execute(self, context):
-        try:
+        with fail_on(bake.BakeError, ValueError, RuntimeError):
             img = bake.preview_image(context)
-        except (bake.BakeError, ValueError, RuntimeError) as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         preview.show_in_image_editor(context, img)
         self.report({'INFO'}, "Preview %d x %d" % tuple(img.size))
         return {'FINISHED'}
@@ -294,13 +283,11 @@ class PENCILVOX_OT_render(bpy.types.Operator):
         s = context.scene.pencilvox
         return bake.running_job() is None and s.paper_object is not None
 
+    @reports_failure
     def execute(self, context):
         s = context.scene.pencilvox
-        try:
+        with fail_on(CanvasFileError, ValueError):
             _apply(context.scene, s.paper_object, s)
-        except (CanvasFileError, ValueError) as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
         if not bpy.app.background:
             bpy.ops.render.render('INVOKE_DEFAULT')
         self.report({'INFO'}, "Rendering %d samples, %s" % (
