@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Fixtures of the Blender tests (run through blender_tests/run.py)."""
+"""Fixtures of the Blender tests (run through blender_tests/run.py, the default suite)."""
 import os
 import subprocess
 import sys

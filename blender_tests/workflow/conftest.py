@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Fixtures of the workflow tests (run through blender_tests/workflow/run.py)."""
+"""Fixtures of the workflow tests (run through blender_tests/run.py --suite workflow)."""
 import glob
 import os
 import sys
