@@ -78,12 +78,12 @@ def test_batch_render_reconstruction_filter(blender_binary, canvas, tmp_path):
     (["--vdb", "/nonexistent/paper.vdb", "-o", "{tmp}/x.png"], "no such file"),
     (["--vdb", "{vdb}"], "required: -o/--output"),
     (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--resolution", "wide"], "resolution"),
-    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--preset", "studio"], "invalid choice"),
-    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--step-rate", "0"], "--step-rate must be"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--preset", "studio"], "--preset: must be one of scan, raking, desk, got 'studio'"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--step-rate", "0"], "--step-rate: must be in [0.01, 100], got 0"),
     (["--vdb", "{vdb}", "-o", "{tmp}/x.bmp"], "--output must end"),
     (["--vdb", "{junk}", "-o", "{tmp}/x.png"], "cannot read"),
-    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--smooth", "-1"], "--smooth must be"),
-    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--denoise-prefilter", "SOFT"], "invalid choice"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--smooth", "-1"], "--smooth: must be in [0, 100], got -1"),
+    (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--denoise-prefilter", "SOFT"], "--denoise-prefilter: must be one of ACCURATE, FAST, NONE"),
     (["--vdb", "{vdb}", "-o", "{tmp}/x.png", "--seed", "one"], "--seed"),
 ])
 def test_batch_render_errors(blender_binary, canvas, tmp_path, args, message):
