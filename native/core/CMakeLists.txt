@@ -18,7 +18,7 @@ add_library(pencilvox_core STATIC
   preview.cpp
   paper_presets.cpp
   stroke_lanes.cpp
-  stroke_points.cpp
+  tool_parsers.cpp
   watering.cpp
 )
 target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/tool_parsers.h"
 
 namespace pencilvox {
 

@@ -11,11 +11,11 @@
 /// Paper is never removed. An eraser stroke is pats along a polyline.
 #pragma once
 
-#include <string>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/canvas.h"
-#include "core/json_reader.h"
 
 namespace pencilvox {
 
@@ -37,9 +37,6 @@ struct EraserReport {
 float eraser_probe_radius(const EraserPats& e);
 /// Pigment amount (voxel volume fractions) one pat takes off a touched column at its centre.
 float eraser_thickness(const EraserPats& e);
-
-/// Parses `{"tool": "eraser", "center": [x, y] | "points": [[x, y], ...], "axes": [a, b], ...}`.
-EraserPats parse_eraser(const Json& spec, const std::string& path);
 
 EraserReport apply_eraser(Canvas& canvas, const EraserPats& eraser, float tolerance);
 

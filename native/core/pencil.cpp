@@ -1,15 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/pencil.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "core/accessibility.h"
-#include "core/error.h"
 #include "core/fixing.h"
-#include "core/json_reader.h"
 #include "core/stroke_lanes.h"
 
 namespace pencilvox {
@@ -28,26 +24,6 @@ constexpr float kAdhesion = 1.5f;      // laid per accessible column, full press
 float softness(const Pencil& p) { return 1.f - 0.75f * static_cast<float>(p.hardness); }
 
 }  // namespace
-
-PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, const std::map<std::string, Pencil>& pencils) {
-  JsonObjectReader r(spec, path);
-  r.string("tool", "pencil");
-  PencilStroke s;
-  const auto name = r.optional_string("pencil");
-  if (!name) fail_at(path, "missing field 'pencil' (the name of one of the document's pencils)");
-  if (!pencils.count(*name)) {
-    std::string known;
-    for (const auto& [n, p] : pencils) known += (known.empty() ? "" : ", ") + n;
-    fail_at(r.field_path("pencil"), fmt::format("unknown pencil '{}' (defined: {})", *name, known.empty() ? "none" : known));
-  }
-  s.pencil = *name;
-  s.width = static_cast<float>(r.number("width", 8.0, Range::half_open(0, 512)));
-  const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
-  s.attach = static_cast<float>(r.number("attach", 0.5, Range::closed(0, 1)));
-  s.points = parse_stroke_points(r, pressure);
-  r.done();
-  return s;
-}
 
 PencilReport apply_pencil(Canvas& canvas, const PencilStroke& stroke, const Pencil& pencil, float tolerance, Rng& rng) {
   PencilReport report;

@@ -1,14 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/watering.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 
 #include "core/accessibility.h"
-#include "core/error.h"
 #include "core/fixing.h"
 #include "core/stroke_lanes.h"
 
@@ -138,22 +135,6 @@ int water_kernel_length(const WaterStroke& w) {
 float water_retained(const WaterStroke& w) {
   // A damp brush soaks up more of what it dissolves than a loaded one.
   return 0.75f + 0.2f * w.water;
-}
-
-WaterStroke parse_water_stroke(const Json& spec, const std::string& path) {
-  JsonObjectReader r(spec, path);
-  r.string("tool", "water");
-  WaterStroke w;
-  w.width = static_cast<float>(r.number("width", w.width, Range::half_open(0, 512)));
-  w.thickness = static_cast<float>(r.number("thickness", w.thickness, Range::half_open(0, 512)));
-  w.probe_radius = static_cast<float>(r.number("probe_radius", 0.0, Range::closed(0, 256)));
-  w.water = static_cast<float>(r.number("water", w.water, Range::closed(0, 1)));
-  w.speed = static_cast<float>(r.number("speed", w.speed, Range::closed(0, 1)));
-  w.kernel_length = static_cast<float>(r.number("kernel_length", w.kernel_length, Range::closed(0, 4096)));
-  const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
-  w.points = parse_stroke_points(r, pressure);
-  r.done();
-  return w;
 }
 
 WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float tolerance, Rng& rng) {

@@ -26,11 +26,9 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
 #include <vector>
 
 #include "core/canvas.h"
-#include "core/json_reader.h"
 #include "core/pencil_stroke.h"
 #include "core/rng.h"
 
@@ -63,9 +61,6 @@ float water_probe_radius(const WaterStroke& w);
 int water_kernel_length(const WaterStroke& w);
 /// Share of the dissolved pigment that stays on the paper (the kernel's total weight).
 float water_retained(const WaterStroke& w);
-
-/// Parses `{"tool": "water", "points": [[x, y(, pressure)], ...], "width": ..., ...}`.
-WaterStroke parse_water_stroke(const Json& spec, const std::string& path);
 
 WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float tolerance, Rng& rng);
 

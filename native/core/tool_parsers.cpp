@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The tools' JSON, read into the sub-models' plain parameters. These parsers
+// belong to the document layer so that the sub-models know nothing of JSON.
+#include "core/tool_parsers.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/error.h"
+
+namespace pencilvox {
+
+namespace {
+
+/// Parses the operation's `points`: at least 2 of [x, y] or [x, y, pressure],
+/// pressure in [0, 1] defaulting to `pressure`.
+std::vector<StrokePoint> parse_stroke_points(JsonObjectReader& r, float pressure) {
+  if (!r.has("points")) fail_at(r.path(), "missing field 'points'");
+  const Json& points = r.raw("points");
+  const std::string pp = r.field_path("points");
+  if (!points.is_array()) fail_at(pp, "must be an array of [x, y] or [x, y, pressure]");
+  if (points.size() < 2) fail_at(pp, fmt::format("a stroke needs at least 2 points, got {}", points.size()));
+  std::vector<StrokePoint> out;
+  out.reserve(points.size());
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const Json& p = points[n];
+    const std::string at = fmt::format("{}[{}]", pp, n);
+    if (!p.is_array() || p.size() < 2 || p.size() > 3) fail_at(at, "must be [x, y] or [x, y, pressure]");
+    const double x = check_number(p[0], at + "[0]", Range::closed(-1e6, 1e6));
+    const double y = check_number(p[1], at + "[1]", Range::closed(-1e6, 1e6));
+    const double q = p.size() == 3 ? check_number(p[2], at + "[2]", Range::closed(0, 1)) : pressure;
+    out.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(q)});
+  }
+  return out;
+}
+
+}  // namespace
+
+PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, const std::map<std::string, Pencil>& pencils) {
+  JsonObjectReader r(spec, path);
+  r.string("tool", "pencil");
+  PencilStroke s;
+  const auto name = r.optional_string("pencil");
+  if (!name) fail_at(path, "missing field 'pencil' (the name of one of the document's pencils)");
+  if (!pencils.count(*name)) {
+    std::string known;
+    for (const auto& [n, p] : pencils) known += (known.empty() ? "" : ", ") + n;
+    fail_at(r.field_path("pencil"), fmt::format("unknown pencil '{}' (defined: {})", *name, known.empty() ? "none" : known));
+  }
+  s.pencil = *name;
+  s.width = static_cast<float>(r.number("width", 8.0, Range::half_open(0, 512)));
+  const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
+  s.attach = static_cast<float>(r.number("attach", 0.5, Range::closed(0, 1)));
+  s.points = parse_stroke_points(r, pressure);
+  r.done();
+  return s;
+}
+
+WaterStroke parse_water_stroke(const Json& spec, const std::string& path) {
+  JsonObjectReader r(spec, path);
+  r.string("tool", "water");
+  WaterStroke w;
+  w.width = static_cast<float>(r.number("width", w.width, Range::half_open(0, 512)));
+  w.thickness = static_cast<float>(r.number("thickness", w.thickness, Range::half_open(0, 512)));
+  w.probe_radius = static_cast<float>(r.number("probe_radius", 0.0, Range::closed(0, 256)));
+  w.water = static_cast<float>(r.number("water", w.water, Range::closed(0, 1)));
+  w.speed = static_cast<float>(r.number("speed", w.speed, Range::closed(0, 1)));
+  w.kernel_length = static_cast<float>(r.number("kernel_length", w.kernel_length, Range::closed(0, 4096)));
+  const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
+  w.points = parse_stroke_points(r, pressure);
+  r.done();
+  return w;
+}
+
+EraserPats parse_eraser(const Json& spec, const std::string& path) {
+  JsonObjectReader r(spec, path);
+  r.string("tool", "eraser");
+  EraserPats e;
+  const bool has_center = r.has("center"), has_points = r.has("points");
+  if (has_center == has_points) fail_at(path, "give either 'center' ([x, y], one pat) or 'points' (an eraser stroke)");
+  const auto axes = r.numbers("axes", 2, Range::half_open(0, 4096));
+  e.axis_a = static_cast<float>(axes[0]);
+  e.axis_b = static_cast<float>(axes[1]);
+  e.angle_deg = static_cast<float>(r.number("angle_deg", 0.0, Range::closed(-360, 360)));
+  e.softness = static_cast<float>(r.number("softness", 0.5, Range::closed(0, 1)));
+  e.pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
+  e.probe_radius = static_cast<float>(r.number("probe_radius", 0.0, Range::closed(0, 256)));
+  if (has_center) {
+    const auto c = r.numbers("center", 2, Range::closed(-1e6, 1e6));
+    e.centers.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]));
+    if (r.has("spacing")) fail_at(r.field_path("spacing"), "only an eraser stroke ('points') has a spacing");
+  } else {
+    const double spacing = r.number("spacing", std::min(axes[0], axes[1]), Range::half_open(0, 4096));
+    const Json& points = r.raw("points");
+    const std::string pp = r.field_path("points");
+    if (!points.is_array() || points.size() < 2)
+      fail_at(pp, fmt::format("an eraser stroke needs at least 2 points, got {}",
+                              points.is_array() ? std::to_string(points.size()) : "no array"));
+    std::vector<std::pair<double, double>> pts;
+    for (std::size_t n = 0; n < points.size(); ++n) {
+      const std::string at = fmt::format("{}[{}]", pp, n);
+      if (!points[n].is_array() || points[n].size() != 2) fail_at(at, "must be [x, y]");
+      pts.emplace_back(check_number(points[n][0], at + "[0]", Range::closed(-1e6, 1e6)),
+                       check_number(points[n][1], at + "[1]", Range::closed(-1e6, 1e6)));
+    }
+    // Pats every `spacing` along the polyline, the first at its start.
+    double carried = 0.0;
+    e.centers.emplace_back(static_cast<float>(pts[0].first), static_cast<float>(pts[0].second));
+    for (std::size_t n = 0; n + 1 < pts.size(); ++n) {
+      const double dx = pts[n + 1].first - pts[n].first, dy = pts[n + 1].second - pts[n].second;
+      const double len = std::hypot(dx, dy);
+      double at = spacing - carried;
+      for (; at <= len; at += spacing) {
+        if (e.centers.size() >= 100000) fail_at(r.field_path("spacing"), "too small: more than 100000 pats");
+        e.centers.emplace_back(static_cast<float>(pts[n].first + dx * at / len),
+                               static_cast<float>(pts[n].second + dy * at / len));
+      }
+      carried = len - (at - spacing);
+    }
+  }
+  r.done();
+  return e;
+}
+
+}  // namespace pencilvox
