@@ -19,6 +19,7 @@ add_library(pencilvox_core STATIC
   paper_presets.cpp
   stroke_lanes.cpp
   tool_parsers.cpp
+  tools.cpp
   watering.cpp
 )
 target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)

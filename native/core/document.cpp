@@ -4,14 +4,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "core/tool_parsers.h"
 
 namespace pencilvox {
-
-const std::vector<ToolInfo>& known_tools() {
-  static const std::vector<ToolInfo> tools = {{"pencil", true}, {"water", true}, {"eraser", true}};
-  return tools;
-}
 
 namespace {
 
@@ -123,18 +117,9 @@ Operation read_operation(const Json& op, const std::string& path, const std::map
   if (!op.contains("tool")) fail_at(path, "missing field 'tool'");
   if (!op["tool"].is_string()) fail_at(path + ".tool", "must be a string");
   const std::string tool = op["tool"].get<std::string>();
+  if (const ToolEntry* entry = find_tool(tool)) return Operation{tool, path, op, entry->parse(op, path, pencils)};
   std::string names;
-  for (const auto& t : known_tools()) {
-    names += (names.empty() ? "" : ", ") + std::string(t.name);
-    if (tool != t.name) continue;
-    if (!t.implemented)
-      fail_at(path + ".tool", fmt::format("the '{}' tool is not available in this version of Pencilvox", tool));
-    Operation parsed{tool, path, op, {}};
-    if (tool == "pencil") parsed.action = parse_pencil_stroke(op, path, pencils);
-    if (tool == "water") parsed.action = parse_water_stroke(op, path);
-    if (tool == "eraser") parsed.action = parse_eraser(op, path);
-    return parsed;
-  }
+  for (const auto& t : tool_table()) names += (names.empty() ? "" : ", ") + std::string(t.name);
   fail_at(path + ".tool", fmt::format("unknown tool '{}' (known: {})", tool, names));
 }
 

@@ -8,16 +8,13 @@
 #include <cstdint>
 #include <map>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "core/json_reader.h"
 #include "core/optics.h"
-#include "core/eraser.h"
 #include "core/paper_params.h"
-#include "core/pencil_stroke.h"
 #include "core/pencils.h"
-#include "core/watering.h"
+#include "core/tools.h"
 
 namespace pencilvox {
 
@@ -25,12 +22,13 @@ inline constexpr const char* kDocumentFormat = "pencilvox.drawing/1";
 inline constexpr int kDocumentVersion = 1;
 
 /// One operation of the drawing: its tool's parameters, already validated,
-/// and its JSON as given; `path` is its place in the document.
+/// and its JSON as given; `path` is its place in the document. `tool` names
+/// its entry in tool_table().
 struct Operation {
   std::string tool;
   std::string path;
   Json spec;
-  std::variant<PencilStroke, WaterStroke, EraserPats> action;
+  ToolAction action;
 };
 
 struct Document {
@@ -40,13 +38,6 @@ struct Document {
   std::vector<Operation> operations;
   Json source;  ///< the document as given, written into the .vdb metadata
 };
-
-/// The tools a document may name, and whether this build implements them.
-struct ToolInfo {
-  const char* name;
-  bool implemented;
-};
-const std::vector<ToolInfo>& known_tools();
 
 /// Parses and validates a whole document. Throws InputError naming the JSON
 /// path of the first problem (`paper.pulp.count: must be >= 0, got -5`).

@@ -5,7 +5,6 @@
 
 #include "core/error.h"
 #include "core/paper.h"
-#include "core/pencil.h"
 #include "core/rng.h"
 
 namespace pencilvox {
@@ -46,37 +45,13 @@ std::vector<Json> apply_operations(Drawing& drawing, const Document& doc, Progre
     const std::size_t index = drawing.applied_operations;
     Rng rng(doc.seed, Stream::Operation, index);
     Json report{{"index", index}, {"tool", op.tool}};
-    if (const auto* stroke = std::get_if<PencilStroke>(&op.action)) {
-      const PencilReport r = apply_pencil(drawing.canvas, *stroke, doc.pencils.at(stroke->pencil), tolerance, rng);
-      report["pencil"] = stroke->pencil;
-      report["footprint_columns"] = r.footprint_columns;
-      report["clipped_columns"] = r.clipped_columns;
-      report["accessible_columns"] = r.accessible_columns;
-      report["convex_edges"] = r.convex_edges;
-      report["peeled"] = r.peeled;
-      report["adhered"] = r.adhered;
-      report["deposited"] = r.deposited;
-    } else if (const auto* water = std::get_if<WaterStroke>(&op.action)) {
-      const WaterReport r = apply_water(drawing.canvas, *water, tolerance, rng);
-      report["footprint_columns"] = r.footprint_columns;
-      report["clipped_columns"] = r.clipped_columns;
-      report["accessible_columns"] = r.accessible_columns;
-      report["source_voxels"] = r.source_voxels;
-      report["kernel_length"] = r.kernel_length;
-      report["dissolved"] = r.dissolved;
-      report["redeposited"] = r.redeposited;
-      report["lifted"] = r.lifted;
-      report["lost"] = r.lost;
-    } else if (const auto* eraser = std::get_if<EraserPats>(&op.action)) {
-      const EraserReport r = apply_eraser(drawing.canvas, *eraser, tolerance);
-      report["pats"] = r.pats;
-      report["footprint_columns"] = r.footprint_columns;
-      report["touched_columns"] = r.touched_columns;
-      report["removed"] = r.removed;
-    } else {
+    // An Operation built by hand may name a tool this build lacks; parsed
+    // ones always name an entry of the table.
+    const ToolEntry* tool = find_tool(op.tool);
+    if (!tool)
       throw InputError(fmt::format("{}.tool: the '{}' tool is not available in this version of Pencilvox", op.path,
                                    op.tool));
-    }
+    tool->report(op.action, tool->apply(op.action, {drawing.canvas, doc.pencils, tolerance, rng}), report);
     drawing.document["operations"].push_back(op.spec);
     ++drawing.applied_operations;
     reports.push_back(std::move(report));

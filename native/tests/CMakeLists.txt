@@ -10,6 +10,7 @@ add_executable(pencilvox_tests
   test_paper.cpp
   test_pencil.cpp
   test_preview.cpp
+  test_tools.cpp
 )
 target_link_libraries(pencilvox_tests PRIVATE pencilvox_core GTest::gtest_main)
 target_compile_definitions(pencilvox_tests PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
