@@ -22,3 +22,9 @@ if(TARGET pencilvox_io)
   target_link_libraries(pencilvox_io_tests PRIVATE pencilvox_io GTest::gtest_main)
   gtest_discover_tests(pencilvox_io_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The core's layering on its #include lines: nothing from io/, cli/,
+# python/, OpenVDB, OIIO or pybind11, and JSON in the document layer only
+# (native/tests/layering). It reads sources, so it needs no module.
+add_test(NAME core_layering
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/layering)
