@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The core: voxel state, drawing document and the sub-models. No OpenVDB, OIIO,
 # Python or Blender here (DESIGN section 1).
+# ctest core_layering checks it on the #include lines, and that no sub-model
+# header includes JSON (only the document layer: document, drawing, tools,
+# tool_parsers).
 add_library(pencilvox_core STATIC
   accessibility.cpp
   canvas.cpp
@@ -19,7 +22,8 @@ add_library(pencilvox_core STATIC
   render_options.cpp
   paper_presets.cpp
   stroke_lanes.cpp
-  stroke_points.cpp
+  tool_parsers.cpp
+  tools.cpp
   watering.cpp
 )
 target_include_directories(pencilvox_core PUBLIC ${PROJECT_SOURCE_DIR}/native)

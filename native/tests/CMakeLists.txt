@@ -11,6 +11,7 @@ add_executable(pencilvox_tests
   test_pencil.cpp
   test_preview.cpp
   test_shared_facts.cpp
+  test_tools.cpp
 )
 target_link_libraries(pencilvox_tests PRIVATE pencilvox_core GTest::gtest_main)
 target_compile_definitions(pencilvox_tests PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -22,3 +23,9 @@ if(TARGET pencilvox_io)
   target_link_libraries(pencilvox_io_tests PRIVATE pencilvox_io GTest::gtest_main)
   gtest_discover_tests(pencilvox_io_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The core's layering on its #include lines: nothing from io/, cli/,
+# python/, OpenVDB, OIIO or pybind11, and JSON in the document layer only
+# (native/tests/layering). It reads sources, so it needs no module.
+add_test(NAME core_layering
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/layering)
