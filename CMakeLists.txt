@@ -60,6 +60,12 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/native/tests/cli)
   set_tests_properties(cli_contract PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PENCILVOX_CLI=$<TARGET_FILE:pencilvox>;PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
+  # Every command that README.md, docs/ and addon/README.md show, run on small
+  # inputs (tests/docs/test_docs_commands.py: what it runs and how it rewrites).
+  add_test(NAME docs_commands
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/docs)
+  set_tests_properties(docs_commands PROPERTIES TIMEOUT 1200 ENVIRONMENT
+    "PENCILVOX_CLI=$<TARGET_FILE:pencilvox>;PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>;PENCILVOX_BUILD_DIR=${PROJECT_BINARY_DIR}")
   add_test(NAME python_addon_logic
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/addon/tests)
   set_tests_properties(python_addon_logic PROPERTIES ENVIRONMENT "PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
