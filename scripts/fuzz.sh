@@ -17,12 +17,15 @@ shift || true
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=(document vdb_reader)
 BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
+# CMakePresets.json's `fuzz`.
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    -DPENCILVOX_FUZZ=ON -DPENCILVOX_BUILD_TESTS=OFF -DPENCILVOX_BUILD_BENCH=OFF -DPENCILVOX_BUILD_PYTHON=OFF \
-    -DPython3_EXECUTABLE=/usr/bin/python3
+  cmake --preset fuzz -B "$BUILD_DIR"
 fi
-cmake --build "$BUILD_DIR" --parallel "${JOBS:-$(nproc)}" --target "${TARGETS[@]/#/fuzz_}"
+if [ "$BUILD_DIR" = build-fuzz ]; then
+  cmake --build --preset fuzz --parallel "${JOBS:-$(nproc)}" --target "${TARGETS[@]/#/fuzz_}"
+else
+  cmake --build "$BUILD_DIR" --parallel "${JOBS:-$(nproc)}" --target "${TARGETS[@]/#/fuzz_}"
+fi
 
 # OpenVDB's own leaks when a damaged tree fails to read are known (see the file).
 export LSAN_OPTIONS="suppressions=$PWD/native/fuzz/lsan_suppressions.txt:print_suppressions=0"

@@ -8,16 +8,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${SANITIZE_BUILD_DIR:-build-asan}
-# clang, for its ignorelist: UBSan leaves OpenVDB's and oneTBB's headers alone
-# (their UB on damaged files is theirs; native/fuzz/sanitizer_ignorelist.txt),
-# as the fuzz build does. ASan still checks them.
+# CMakePresets.json's `asan`: clang, for its ignorelist: UBSan leaves
+# OpenVDB's and oneTBB's headers alone (their UB on damaged files is theirs;
+# native/fuzz/sanitizer_ignorelist.txt), as the fuzz build does. ASan still
+# checks them.
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPENCILVOX_SANITIZE=ON \
-    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="-fsanitize-ignorelist=$PWD/native/fuzz/sanitizer_ignorelist.txt" \
-    -DPENCILVOX_BUILD_PYTHON=OFF -DPENCILVOX_BUILD_BENCH=OFF -DPython3_EXECUTABLE=/usr/bin/python3
+  cmake --preset asan -B "$BUILD_DIR"
 fi
-cmake --build "$BUILD_DIR" --parallel "${JOBS:-$(nproc)}" --target \
-  pencilvox_tests pencilvox_io_tests fuzz_document_replay fuzz_vdb_reader_replay
+if [ "$BUILD_DIR" = build-asan ]; then
+  cmake --build --preset asan --parallel "${JOBS:-$(nproc)}"
+else
+  cmake --build "$BUILD_DIR" --parallel "${JOBS:-$(nproc)}" --target \
+    pencilvox_tests pencilvox_io_tests fuzz_document_replay fuzz_vdb_reader_replay
+fi
 # OpenVDB's own leaks when a damaged tree fails to read are known (see the file).
 export LSAN_OPTIONS="suppressions=$PWD/native/fuzz/lsan_suppressions.txt:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
