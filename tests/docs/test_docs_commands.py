@@ -71,6 +71,8 @@ SKIP = {
         "installs system packages (apt-get) and the Blenders, then builds and renders: CI's .ci/run does that",
     "bash scripts/run-tests.sh": "the test command itself: its ctest runs this test",
     "PENCILVOX_QUICK=1 bash scripts/run-tests.sh": "the test command itself: its ctest runs this test",
+    "cmake --build --preset asan":
+        "builds the ASan tree (minutes); scripts/sanitize.sh, stage 2 of scripts/run-tests.sh, runs the same build",
     "scripts/sanitize.sh": "stage 2 of scripts/run-tests.sh, which runs it after ctest (an ASan build of its own)",
     'FUZZ_FLAGS="-fork=2" scripts/fuzz.sh 3600': "an hour of fuzzing; stage 3 of scripts/run-tests.sh runs fuzz.sh 60",
     "scripts/bench-table.py --build-dir build-bench [--cycles]":
@@ -262,7 +264,7 @@ def small_inputs(tmp_path_factory):
 def workspace(tmp):
     ws = tmp / "ws"
     ws.mkdir()
-    for name in ("addon", "blender_tests", "native", "scripts", ".venvs", "CMakeLists.txt", "pyproject.toml",
+    for name in ("addon", "blender_tests", "native", "scripts", ".venvs", "CMakeLists.txt", "CMakePresets.json", "pyproject.toml",
                  "LICENSE", "tests"):
         if (ROOT / name).exists():
             (ws / name).symlink_to(ROOT / name)
