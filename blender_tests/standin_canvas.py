@@ -8,7 +8,7 @@ try the add-on without a native build::
 
 The paper is a random net of fibers (cylinders along the machine direction x
 with a local spread, partial-coverage densities, accumulated and clamped) plus
-talc disks in the space the pulp leaves free, like DESIGN 4.1 but far cruder.
+talc disks in the space the pulp leaves free, like ARCHITECTURE 4.1 but far cruder.
 A short band of quinacridone-rose pigment lies on top so the pigment shader has
 something to show.  Needs only numpy and pyopenvdb (no bpy).
 

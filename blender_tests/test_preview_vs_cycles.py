@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The native preview agrees with Cycles' scan preset (DESIGN 6).
+"""The native preview agrees with Cycles' scan preset (ARCHITECTURE 6).
 
 Both read the same paper looks (data/paper_looks.json) and
 light the sheet the same way (sun 45 degrees high from the upper left, a

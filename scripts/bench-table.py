@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Runs one benchmark per budget of DESIGN section 8, each in a process of its
+"""Runs one benchmark per budget of ARCHITECTURE section 8, each in a process of its
 own, and prints the Markdown table `work | budget | measured | peak RSS |
 verdict`, then the load the machine was under while they ran.
 
@@ -35,7 +35,7 @@ from bench_common import ROOT, find_benchmark, machine_line, run_benchmark, run_
 
 CYCLES_SAMPLES = 8  # the batch render's default
 
-# work, budget text, how to measure, limits (seconds, MiB); DESIGN section 8.
+# work, budget text, how to measure, limits (seconds, MiB); ARCHITECTURE section 8.
 ROWS = [
     {"work": "paper `table1-1`, 2048 x 1536 x 6", "budget": "<= 1.5 s, peak RSS <= 1 GB",
      "bench": r"^BM_PaperPreset/table1_1\b", "time": 1.5, "rss": 1024},

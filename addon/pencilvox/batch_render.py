@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Render a Pencilvox .vdb to an image in Blender's background mode (DESIGN 7).
+"""Render a Pencilvox .vdb to an image in Blender's background mode (ARCHITECTURE 7).
 
     blender -b --factory-startup --python addon/pencilvox/batch_render.py -- \\
         --vdb paper.vdb -o paper.png [--samples N] [--resolution WxH] \\

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Render presets for a canvas: "scan", "raking" and "desk" (DESIGN 6).
+"""Render presets for a canvas: "scan", "raking" and "desk" (ARCHITECTURE 6).
 
 "desk" puts the sheet on a desk (a matte wooden plane just under it) in a
 small 3D scene: perspective camera in front of the sheet 40 degrees above
@@ -299,7 +299,7 @@ def _layer_collection(view_layer, coll):
 
 
 def setup_layers(scene, canvas_ob, passes=True):
-    """Compositing layers (DESIGN 6): paper and pigment as separate view layers.
+    """Compositing layers (ARCHITECTURE 6): paper and pigment as separate view layers.
 
     The canvas object keeps the paper (its material slot is set per object to
     a paper-only material); a second object on the same Volume datablock (the

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The Cycles volume material of a Pencilvox canvas (DESIGN 6).
+"""The Cycles volume material of a Pencilvox canvas (ARCHITECTURE 6).
 
 The material is two node groups an artist can open (Tab on the group node):
 

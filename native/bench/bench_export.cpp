@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Budget (DESIGN 8): export of the table1-1 paper to .vdb, all grids,
+// Budget (ARCHITECTURE 8): export of the table1-1 paper to .vdb, all grids,
 // compressed, in <= 2 s. Also times reading it back (draw --from).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -40,9 +40,9 @@ static void BM_ImportTable1(benchmark::State& state) {
 }
 BENCHMARK(BM_ImportTable1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-// Budget (DESIGN 8): one stroke applied and re-exported on a 1024 x 1024
+// Budget (ARCHITECTURE 8): one stroke applied and re-exported on a 1024 x 1024
 // sheet <= 150 ms. The paper file is written once; each stroke rewrites the
-// pigment file (DESIGN 7), on a sheet that already holds 40 strokes.
+// pigment file (ARCHITECTURE 7), on a sheet that already holds 40 strokes.
 namespace {
 Drawing sheet_with_40_strokes() {
   std::string ops;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Budget (DESIGN 8): paper table1-1 at 2048 x 1536 x 6 in <= 1.5 s with peak
+// Budget (ARCHITECTURE 8): paper table1-1 at 2048 x 1536 x 6 in <= 1.5 s with peak
 // RSS <= 1 GB on the 2-core machine. Run this benchmark alone in its process
 // (--benchmark_filter) so the peak RSS counter is its own.
 #include <benchmark/benchmark.h>

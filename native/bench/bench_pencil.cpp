@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Budgets (DESIGN 8): the pumpkin's preview (below) and its pencil pass (~1100 strokes of width 8 on
+// Budgets (ARCHITECTURE 8): the pumpkin's preview (below) and its pencil pass (~1100 strokes of width 8 on
 // 2480 x 1536 x 10) <= 2 s with peak RSS <= 2 GB. Paper generation is not
 // timed here (bench_paper does that). Run alone for its own peak RSS:
 //   pencilvox_bench_pencil --benchmark_filter=Pumpkin
@@ -30,7 +30,7 @@ static void BM_PumpkinPencilPass(benchmark::State& state) {
 }
 BENCHMARK(BM_PumpkinPencilPass)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(2);
 
-// Budget (DESIGN 8): native preview 800 x 600 of the pumpkin <= 0.3 s.
+// Budget (ARCHITECTURE 8): native preview 800 x 600 of the pumpkin <= 0.3 s.
 // cpu_ms: CPU time of all threads per image (getrusage), which a busy
 // machine inflates far less than the wall time. Arg: worker threads (0: all).
 static double process_cpu_seconds() {

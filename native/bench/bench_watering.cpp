@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Budgets (DESIGN 8): 52 watering strokes of width 30 and kernel 60 on the
+// Budgets (ARCHITECTURE 8): 52 watering strokes of width 30 and kernel 60 on the
 // pumpkin <= 1 s (examples/pumpkin/pumpkin_watered.json: the pumpkin's 1112
 // pencil strokes, then the waterings of the model paper's figure 12(b));
 // one eraser pat <= 5 ms (a soft eraser, semi-axes 40 x 25, on the pumpkin).

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Budget (DESIGN 8): ODA with R = 8 on a 2480 x 1536 height field at least
+"""Budget (ARCHITECTURE 8): ODA with R = 8 on a 2480 x 1536 height field at least
 10x faster than scipy.ndimage.grey_closing on the same field, in the same run.
 
     PENCILVOX_MODULE_DIR=build/native/python /usr/bin/python3 native/bench/oda_vs_scipy.py [--json]

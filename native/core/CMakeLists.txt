@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The core: voxel state, drawing document and the sub-models. No OpenVDB, OIIO,
-# Python or Blender here (DESIGN section 1).
+# Python or Blender here (ARCHITECTURE section 1).
 # ctest core_layering checks it on the #include lines, and that no sub-model
 # header includes JSON (only the document layer: document, drawing, tools,
 # tool_parsers).

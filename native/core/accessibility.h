@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file accessibility.h
-/// @brief Offset distance accessibility (paper 3.2, DESIGN 4.2): where a
+/// @brief Offset distance accessibility (paper 3.2, ARCHITECTURE 4.2): where a
 /// probe sphere of radius R rolled over the height field from above touches.
 ///
 ///   center(c) = max over |p - c| <= R of h(p) + sqrt(R^2 - |p - c|^2)

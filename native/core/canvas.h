@@ -2,7 +2,7 @@
 /// @file canvas.h
 /// @brief The voxel state of one drawing: paper, pigment and the height field.
 ///
-/// Axes and units are those of DESIGN section 2: voxel (i, j, k) covers
+/// Axes and units are those of ARCHITECTURE section 2: voxel (i, j, k) covers
 /// [i, i+1) x [j, j+1) x [k, k+1), x and y on the sheet, z up, the paper in
 /// 0 <= k < paper_depth. Paper (pulp, talc) is dense over the paper layers and
 /// stored column by column, x slowest and z fastest: index (i*ny + j)*depth + k.
@@ -137,7 +137,7 @@ class Canvas {
   // ---- occupancy and the height field --------------------------------------
   float occupancy(int i, int j, int k) const;
   bool solid(int i, int j, int k) const { return occupancy(i, j, k) >= solid_threshold(); }
-  /// h(x, y) = 1 + the highest solid k of the column, or 0 (DESIGN 2).
+  /// h(x, y) = 1 + the highest solid k of the column, or 0 (ARCHITECTURE 2).
   int height(int i, int j) const { return height_[static_cast<std::size_t>(j) * size_x() + i]; }
   /// Row-major height field, index j * size_x + i.
   const std::uint16_t* height_data() const { return height_.data(); }

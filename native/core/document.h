@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file document.h
-/// @brief The drawing document `pencilvox.drawing/1` (DESIGN section 3) and
+/// @brief The drawing document `pencilvox.drawing/1` (ARCHITECTURE section 3) and
 /// its strict parser. docs/DOCUMENT.md lists every field with its default
 /// and range.
 #pragma once

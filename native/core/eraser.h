@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file eraser.h
-/// @brief The eraser's soft tint (paper 3.5.2, DESIGN 4.5).
+/// @brief The eraser's soft tint (paper 3.5.2, ARCHITECTURE 4.5).
 ///
 /// An eraser pat is an ellipse (centre, semi-axes, angle) pressed straight
 /// down. The eraser is a probe too: a column is touched when its ODA for the

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file optics.h
-/// @brief Kubelka-Munk coefficients of pencils (DESIGN section 5).
+/// @brief Kubelka-Munk coefficients of pencils (ARCHITECTURE section 5).
 #pragma once
 
 #include <string>

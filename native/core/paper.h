@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file paper.h
-/// @brief The paper microstructure sub-model (paper 3.3, DESIGN 4.1).
+/// @brief The paper microstructure sub-model (paper 3.3, ARCHITECTURE 4.1).
 ///
 /// Pulp fibers are rods: cylinders whose radius narrows at random
 /// (constriction), with stretches where one face is cut away (defacing), a

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file paper_params.h
 /// @brief Parameters of the paper microstructure sub-model (paper 3.3,
-/// DESIGN 4.1) and the named presets. Every default, range and preset is
+/// ARCHITECTURE 4.1) and the named presets. Every default, range and preset is
 /// data/paper_presets.json's (shared with the add-on), compiled in: the
 /// structs below hold no defaults of their own.
 #pragma once
@@ -44,7 +44,7 @@ struct PaperParams {
   int headroom = 0;   ///< empty layers above the paper reserved for pigment
   double voxel_size_mm = 0;
   double solid_threshold = 0;
-  double accessibility_tolerance = 0;  ///< voxels, DESIGN 4.2
+  double accessibility_tolerance = 0;  ///< voxels, ARCHITECTURE 4.2
   double machine_direction_deg = 0;    ///< global fiber orientation, 0 = along x
   PulpParams pulp;
   TalcParams talc;

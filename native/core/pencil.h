@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file pencil.h
-/// @brief Pigment distribution by a colored pencil (paper 3.4, DESIGN 4.3).
+/// @brief Pigment distribution by a colored pencil (paper 3.4, ARCHITECTURE 4.3).
 ///
 /// A stroke is a polyline; each segment is one straight stroke of the paper.
 /// The lead is a probe of radius width / 2: a column is accessible when its

@@ -21,7 +21,7 @@ constexpr float kPi = 3.14159265358979f;
 constexpr float kOpaque = 0.0316f;
 
 /// Reflectance and transmittance of one Kubelka-Munk layer of unit
-/// thickness (DESIGN 5): a = 1 + K/S, b = sqrt(a^2 - 1),
+/// thickness (ARCHITECTURE 5): a = 1 + K/S, b = sqrt(a^2 - 1),
 /// c = a sinh(bS) + b cosh(bS), R = sinh(bS) / c, T = b / c.
 struct Layer {
   float r, t;
@@ -77,7 +77,7 @@ inline void column_reflectance(const float* pulp, const float* talc, int depth, 
         break;
       }
   float r[3] = {0.f, 0.f, 0.f}, r_below[3] = {0.f, 0.f, 0.f}, t[3] = {1.f, 1.f, 1.f};
-  // Stacking (DESIGN 5): R = R1 + T1^2 R2 / (1 - R1 R2), seen from above;
+  // Stacking (ARCHITECTURE 5): R = R1 + T1^2 R2 / (1 - R1 R2), seen from above;
   // r_below is the stack's reflectance from below, to add the next layer.
   // One division for the three channels' 1 / (1 - R1 R2).
   auto add_below = [&](const Layer* l) {

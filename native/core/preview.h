@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file preview.h
 /// @brief The native preview: a fast top-down image of a canvas with the
-/// optics of the Cycles material (DESIGN 6), for instant feedback and for
+/// optics of the Cycles material (ARCHITECTURE 6), for instant feedback and for
 /// tests without Blender.
 ///
 /// Each column is a stack of Kubelka-Munk layers, one per voxel from the top
-/// down (DESIGN 5's layer and stacking formulas), over a black background
+/// down (ARCHITECTURE 5's layer and stacking formulas), over a black background
 /// (the dim world under the sheet): paper scatters with the paper look's
 /// transfer function of its occupancy (core/paper_looks.h: the same numbers
 /// as the Cycles group "Pencilvox Paper") and absorbs for the look's color;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file watering.h
-/// @brief Watering with a wet flat brush (paper 3.5.1, DESIGN 4.4).
+/// @brief Watering with a wet flat brush (paper 3.5.1, ARCHITECTURE 4.4).
 ///
 /// The brush is a flat probe (width across the stroke, thickness giving the
 /// probe radius) drawn along a polyline. It works in two passes:
@@ -44,7 +44,7 @@ struct WaterStroke {
   float kernel_length = 60.f;       ///< basic LIC kernel length, voxels
 };
 
-/// The ledger of one watering (DESIGN 4.4): dissolved = redeposited +
+/// The ledger of one watering (ARCHITECTURE 4.4): dissolved = redeposited +
 /// lifted + lost, and the canvas total changes by -(lifted + lost).
 struct WaterReport {
   std::uint64_t footprint_columns = 0, clipped_columns = 0, accessible_columns = 0;

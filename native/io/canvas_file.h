@@ -21,7 +21,7 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path);
 /// pigment_s; not the solver's pigment_soluble and pigment_binder) with the
 /// same metadata and `pencilvox_layer` = "pigment": a small file an
 /// interactive session rewrites after each stroke while the paper file,
-/// written once, stays (DESIGN 7).
+/// written once, stays (ARCHITECTURE 7).
 void write_pigment_vdb(const Drawing& drawing, const std::string& path);
 
 /// Reads a drawing back, exactly as written. Throws InputError naming the

@@ -33,7 +33,7 @@ py::array paper_view(py::object owner, const Canvas& c, const float* data) {
 /// Which pigment channel a copy holds.
 enum Channel { kAmount, kK, kS, kSoluble, kBinder };
 
-/// Pigment lives in sparse tiles (DESIGN 2, memory): these are dense copies.
+/// Pigment lives in sparse tiles (ARCHITECTURE 2, memory): these are dense copies.
 py::array_t<float> pigment_copy(const Canvas& c, Channel channel) {
   const bool rgb = channel == kK || channel == kS;
   std::vector<py::ssize_t> shape = {c.size_x(), c.size_y(), c.size_z()};

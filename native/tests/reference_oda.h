@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file reference_oda.h
 /// @brief Offset distance accessibility by brute force, straight from the
-/// definition in DESIGN 4.2: the test oracle for relief and for fast ODA.
+/// definition in ARCHITECTURE 4.2: the test oracle for relief and for fast ODA.
 /// It works in float with the same cap heights as the solver, so the two
 /// agree exactly (max and min do not depend on the order of their terms).
 #pragma once

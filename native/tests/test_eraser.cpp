@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The eraser's soft tint on a pencil patch (DESIGN 4.5).
+// The eraser's soft tint on a pencil patch (ARCHITECTURE 4.5).
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -78,7 +78,7 @@ TEST(Paper, CompositionMatchesTheGrids) {
 }
 
 TEST(Paper, PrimitiveSharesAreTableOnes) {
-  // DESIGN 4.1: No. 1 is 84 / 16 by the primitives' own volumes, No. 2 72 / 28.
+  // ARCHITECTURE 4.1: No. 1 is 84 / 16 by the primitives' own volumes, No. 2 72 / 28.
   const Document one = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-1"}})");
   const Document two = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-2"}})");
   EXPECT_NEAR(primitive_shares(one.paper).pulp_share(), 0.842, 0.002);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The pencil model's behaviour on generated table1 paper (DESIGN 4.3).
+// The pencil model's behaviour on generated table1 paper (ARCHITECTURE 4.3).
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 

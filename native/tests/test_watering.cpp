@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Watering a pencil patch with a wet flat brush (DESIGN 4.4): the model's
+// Watering a pencil patch with a wet flat brush (ARCHITECTURE 4.4): the model's
 // behaviour and its ledger.
 #include <gtest/gtest.h>
 

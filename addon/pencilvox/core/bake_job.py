@@ -7,7 +7,7 @@ the modal operator polls ``status()`` on a timer and calls ``cancel()`` on
 Esc.  Nothing here touches bpy: the operator reloads the volumes on the main
 thread when the job is done.
 
-Files (DESIGN 7), all in one cache folder and written only when a bake
+Files (ARCHITECTURE 7), all in one cache folder and written only when a bake
 succeeds (each atomically, by the solver):
 * ``canvas.vdb``: the whole canvas (paper and pigment grids, the document in
   its metadata).  The paper volume object shows it.  It is written by full
@@ -32,7 +32,7 @@ from . import drawing_doc
 CANVAS_FILE = "canvas.vdb"
 PIGMENT_FILE = "pigment.vdb"
 
-# Canvases kept alive between bakes, by canvas path (DESIGN 7: interactive
+# Canvases kept alive between bakes, by canvas path (ARCHITECTURE 7: interactive
 # drawing keeps the Canvas in the module).
 _CANVASES = {}
 

@@ -42,7 +42,7 @@ TALC_FIELDS = [_field_tuple(f) for f in _PAPER["talc_fields"]]
 # The sheet's fields as the document checks them: key -> the field.
 SHEET_FIELDS = {f["key"]: f for f in _PAPER["sheet_fields"]}
 
-# Curtis et al. 1997 (DESIGN 5): K and S per unit pigment amount.
+# Curtis et al. 1997 (ARCHITECTURE 5): K and S per unit pigment amount.
 PIGMENTS = {p["name"]: (tuple(p["k"]), tuple(p["s"])) for p in facts.load("pigments")["pigments"]}
 PIGMENT_NAMES = sorted(PIGMENTS)
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Camera, sun and resolution math of the render presets (DESIGN 6). No bpy.
+"""Camera, sun and resolution math of the render presets (ARCHITECTURE 6). No bpy.
 
 Coordinates are Blender's, in metres: the sheet covers
 [0, size_x * vs] x [0, size_y * vs] in x, y with z up (voxel i spans

@@ -4,14 +4,14 @@
 Units.  Cycles reads a volume density as an extinction coefficient per
 object-space unit; our grids' transform is in metres and the object has scale
 1, so a coefficient of ``c / voxel_size_m`` gives an optical depth of ``c``
-across one voxel (DESIGN 6, TOOLCHAIN "density per object-space unit").
+across one voxel (ARCHITECTURE 6, TOOLCHAIN "density per object-space unit").
 Every scale below is therefore "optical depth per voxel":
 
 * paper: sigma_s from the paper color transfer function of core/transfer.py
   (a ramp of occupancy around the solid threshold).  The paper's tint is a
   small absorption sigma_a = ratio_rgb * sigma_s with ratio from the target
   reflectance R_inf of a thick stack (``paper_absorption_ratio``).
-* pigment: Kubelka-Munk K, S of DESIGN 5 are taken per voxel of thickness,
+* pigment: Kubelka-Munk K, S of ARCHITECTURE 5 are taken per voxel of thickness,
   i.e. a voxel holding amount a of a pigment is a KM layer of thickness a
   voxel units.  With the usual diffusion relations K = 2 sigma_a and
   S = 3/4 sigma_s:  sigma_a = 0.5 * pigment_k / vs, sigma_s = (4/3) * pigment_s / vs

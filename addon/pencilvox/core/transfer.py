@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The paper color transfer function and the pigment mapping (DESIGN 6). No bpy.
+"""The paper color transfer function and the pigment mapping (ARCHITECTURE 6). No bpy.
 
 These numbers drive the node groups "Pencilvox Paper" and "Pencilvox Pigment"
 that shading.py builds; ``paper_optical_depth`` computes in plain Python what

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""ODA against scipy.ndimage.grey_closing, the oracle DESIGN 4.2 names."""
+"""ODA against scipy.ndimage.grey_closing, the oracle ARCHITECTURE 4.2 names."""
 import numpy as np
 import pytest
 from scipy import ndimage
@@ -8,7 +8,7 @@ import _pencilvox as pv
 
 
 def cap(radius):
-    """Footprint and structure of a spherical probe, as DESIGN 4.2 writes them."""
+    """Footprint and structure of a spherical probe, as ARCHITECTURE 4.2 writes them."""
     r = int(np.floor(radius))
     dy, dx = np.mgrid[-r:r + 1, -r:r + 1]
     d2 = dx * dx + dy * dy
@@ -25,7 +25,7 @@ def test_matches_scipy_grey_closing_away_from_the_edges(radius):
     closed = ndimage.grey_closing(heights, footprint=footprint, structure=structure)
     expected = closed - heights
     got = pv.oda(canvas, radius)
-    # scipy pads the edges; Pencilvox leaves outside positions out (DESIGN 4.2).
+    # scipy pads the edges; Pencilvox leaves outside positions out (ARCHITECTURE 4.2).
     m = 2 * int(radius)
     assert np.allclose(got[m:-m, m:-m], expected[m:-m, m:-m], atol=1e-4)
     assert got.min() >= 0.0

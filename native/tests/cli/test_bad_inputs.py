@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""A catalogue of bad inputs, each run through the real CLI (DESIGN 9).
+"""A catalogue of bad inputs, each run through the real CLI (ARCHITECTURE 9).
 
 Every case must end with exit code 2, exactly one line on stderr that starts
 with "pencilvox: " and names the problem (the `expect` text), and nothing new

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""A run that dies or is refused leaves the previous output intact (DESIGN 9).
+"""A run that dies or is refused leaves the previous output intact (ARCHITECTURE 9).
 
 Writers write `<name>.tmp-<pid>` and rename it over the target. A process
 killed with SIGKILL cannot clean up: its temporary file stays behind (named
