@@ -119,3 +119,31 @@ TEST_F(CanvasFile, BadFilesAreRefusedWithTheirReason) {
     EXPECT_EQ(e.rfind(path("cut.vdb") + ": ", 0), 0u) << share << ": " << e;
   }
 }
+
+// `pencilvox render` checks a .vdb before Blender reads it, without reading
+// the canvas itself (it once loaded the whole canvas just to check it).
+TEST_F(CanvasFile, TheCheapCheckReadsNoVoxels) {
+  write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
+  EXPECT_NO_THROW(check_drawing_vdb(path("a.vdb")));
+  // A voxel out of range passes the check (no voxel is read) and fails the read.
+  Drawing d = drawing_with_pigment();
+  d.canvas.pulp_data()[0] = 2.f;
+  write_drawing_vdb(d, path("bad-voxel.vdb"));
+  EXPECT_NO_THROW(check_drawing_vdb(path("bad-voxel.vdb")));
+  EXPECT_NE(error_of(path("bad-voxel.vdb")).find("outside [0, 1]"), std::string::npos);
+  // What the check can see, it refuses as the read does.
+  auto check_error = [](const std::string& p) {
+    try {
+      check_drawing_vdb(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(check_error(path("none.vdb")), path("none.vdb") + ": no such file");
+  std::ofstream(path("text.vdb")) << "hello";
+  EXPECT_NE(check_error(path("text.vdb")).find("not a readable OpenVDB file"), std::string::npos);
+  fs::copy_file(path("a.vdb"), path("cut.vdb"));
+  fs::resize_file(path("cut.vdb"), fs::file_size(path("a.vdb")) / 2);
+  EXPECT_EQ(check_error(path("cut.vdb")).rfind(path("cut.vdb") + ": ", 0), 0u);
+}
