@@ -78,9 +78,24 @@ if bpy is not None:
             except AttributeError:
                 pass
 
+    _RESAVING = {"on": False}
+
+    def _adopt(blend):
+        try:
+            return bake.adopt_unsaved_caches(blend)
+        except Exception as exc:   # a save must not fail because of the cache
+            print("Pencilvox: could not move the canvas cache beside %s: %s" % (blend, exc))
+            return []
+
     @persistent
-    def _on_save(*_args):
-        """Saving the .blend flushes canvases that are ahead of their canvas.vdb."""
+    def _on_save(filepath=None, *_args):
+        """Before the .blend is written: flush canvases that are ahead of their
+        canvas.vdb, pack the preview image (a reopened file shows the baked
+        sheet at once), and at the first save move a cache baked while the file
+        was unsaved beside it (Blender 4.x names the file here; 3.4 does not,
+        see _after_save)."""
+        if _RESAVING["on"]:
+            return
         from .core import bake_job
         pv = native()
         if pv is not None:
@@ -88,9 +103,26 @@ if bpy is not None:
                 bake_job.flush_canvases(pv)
             except Exception as exc:   # a save must not fail because of the cache
                 print("Pencilvox: could not write the canvas cache: %s" % exc)
+        preview.pack_preview_image()
+        if isinstance(filepath, str) and filepath:
+            _adopt(filepath)
+
+    @persistent
+    def _after_save(filepath=None, *_args):
+        """Blender 3.4 does not tell save_pre the new file's path: a cache still in
+        the temporary folder moves now, and the file is written once more with
+        the new paths."""
+        if _RESAVING["on"] or not bpy.data.filepath:
+            return
+        if _adopt(bpy.data.filepath):
+            _RESAVING["on"] = True
+            try:
+                bpy.ops.wm.save_mainfile(filepath=bpy.data.filepath)
+            finally:
+                _RESAVING["on"] = False
 
     HANDLERS = (("depsgraph_update_post", drawing.on_depsgraph_update), ("load_post", _on_load),
-                ("save_pre", _on_save))
+                ("save_pre", _on_save), ("save_post", _after_save))
     MENUS = ((lambda: bpy.types.TOPBAR_MT_file_import, operators.menu_func_import),
              (lambda: bpy.types.TOPBAR_MT_file_import, drawing_ops.menu_import),
              (lambda: bpy.types.TOPBAR_MT_file_export, drawing_ops.menu_export))

@@ -52,11 +52,12 @@ def _safe(name):
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "scene"
 
 
-def default_cache_dir(scene, context=None):
+def default_cache_dir(scene, context=None, blend=None):
     """<cache folder>/<blend>/<scene>, else beside the .blend: <blend>_pencilvox/<scene>;
-    an unsaved file bakes into the temporary folder."""
+    an unsaved file bakes into the temporary folder.  ``blend``: for this .blend
+    path instead of the open one ("": as if unsaved)."""
     prefs = _prefs(context)
-    blend = bpy.data.filepath
+    blend = bpy.data.filepath if blend is None else blend
     stem = os.path.splitext(os.path.basename(blend))[0] if blend else "unsaved-%d" % os.getpid()
     if prefs is not None and prefs.cache_folder:
         root = os.path.join(bpy.path.abspath(prefs.cache_folder), _safe(stem))
@@ -75,6 +76,42 @@ def cache_dir(scene, context=None):
         if os.path.isfile(os.path.join(path, bake_job.CANVAS_FILE)):
             return os.path.normpath(path)
     return default_cache_dir(scene, context)
+
+
+def adopt_unsaved_caches(blend, context=None):
+    """At the first save of the .blend ``blend``: each scene's cache that is still
+    in the temporary folder (baked while the file was unsaved) moves to the
+    scene's cache folder for ``blend`` (beside it: <blend>_pencilvox/<scene>),
+    and the paths to it (the scene's cache_dir, the paper and pigment volumes)
+    follow it.  Returns [(old, new)].  Call it after flushing the canvases."""
+    import shutil
+    moved = []
+    for scene in bpy.data.scenes:
+        s = getattr(scene, "pencilvox", None)
+        if s is None or not s.bake.cache_dir:
+            continue
+        old = os.path.normpath(bpy.path.abspath(s.bake.cache_dir))
+        if old != os.path.normpath(default_cache_dir(scene, context, blend="")) or not os.path.isdir(old):
+            continue
+        new = os.path.normpath(default_cache_dir(scene, context, blend=blend))
+        if os.path.normpath(old) == new:
+            continue
+        if os.path.isdir(new):       # a cache of the file this save overwrites
+            shutil.rmtree(new)
+        os.makedirs(os.path.dirname(new), exist_ok=True)
+        shutil.move(old, new)
+        bake_job.move_canvas(bake_job.canvas_paths(old)[0], bake_job.canvas_paths(new)[0])
+        s.bake.cache_dir = volumes.relative_to(new, blend)
+        view_layer = scene.view_layers[0] if scene.view_layers else None
+        for ob, name in ((s.paper_object, bake_job.CANVAS_FILE), (s.pigment_object, bake_job.PIGMENT_FILE)):
+            if ob is None or ob.type != 'VOLUME':
+                continue
+            target = os.path.join(new, name)
+            if os.path.isfile(target):
+                volumes.reload_canvas(ob, view_layer, filepath=target)
+                volumes.make_source_relative(ob.data, blend)
+        moved.append((old, new))
+    return moved
 
 
 # -- bake ----------------------------------------------------------------------------

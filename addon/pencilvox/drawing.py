@@ -193,7 +193,10 @@ def create_drawing(context):
         ob["pencilvox_drawing"] = True
         if gp.VERSION == "v3":
             ob[legacy.MARK] = True      # nothing to restore (gpencil/legacy.py)
-        scene.collection.objects.link(ob)
+    # Its own collection, camera and sun; the guides hidden from renders
+    # (scene_setup.drawing_layout: what takes part in a render).
+    from . import scene_setup
+    scene_setup.drawing_layout(scene, ob, context.view_layer)
     gpd = ob.data
     gp.setup_data(gpd, pixel_factor)
     # At the sheet's origin, a voxel above the paper: strokes show on top.

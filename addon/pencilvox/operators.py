@@ -13,13 +13,11 @@ other module defines one.  Failures are reported through reporting.py
 (``@reports_failure`` and ``with fail_on(...)``).
 """
 import json
-import math
 
 import bpy
 from bpy_extras.io_utils import ImportHelper
 
-from . import bake, preview, scene_setup, volumes
-from .core import framing
+from . import bake, drawing, preview, scene_setup, volumes
 from .core.canvas_info import CanvasFileError
 from .reporting import OperatorFailure, fail_on, reports_failure
 
@@ -58,14 +56,7 @@ class PENCILVOX_OT_import_vdb(bpy.types.Operator, ImportHelper):
 
 
 def _apply(scene, ob, settings):
-    info = volumes.canvas_info_of(ob)
-    res = framing.render_resolution(info.size_x, info.size_y, settings.resolution_x)
-    # Denoise: None = with OIDN where this Blender has it; the checkbox turns it off.
-    denoise = None if getattr(settings, "denoise", True) else False
-    return scene_setup.apply_preset(scene, ob, preset=settings.preset, samples=settings.samples,
-                                    resolution=res,
-                                    sun_azimuth_deg=math.degrees(settings.sun_azimuth),
-                                    denoise=denoise)
+    return scene_setup.apply_settings(scene, volumes.canvas_info_of(ob))
 
 
 class PENCILVOX_OT_reload_vdb(bpy.types.Operator):
@@ -287,6 +278,9 @@ class PENCILVOX_OT_render(bpy.types.Operator):
     def execute(self, context):
         s = context.scene.pencilvox
         with fail_on(CanvasFileError, ValueError):
+            ob = drawing.find_drawing(context.scene)
+            if ob is not None:      # a drawing of an older file gets its layout here
+                scene_setup.drawing_layout(context.scene, ob, context.view_layer)
             _apply(context.scene, s.paper_object, s)
         if not bpy.app.background:
             bpy.ops.render.render('INVOKE_DEFAULT')

@@ -28,6 +28,18 @@ def set_preview_image(rgb):
     return img
 
 
+def pack_preview_image():
+    """Pack "Pencilvox Preview" into the .blend (save_pre), so that a reopened
+    file shows the baked sheet at once: a generated image is saved without its
+    pixels.  Packed as a float OpenEXR; repacked when a bake changed it."""
+    img = bpy.data.images.get(PREVIEW_IMAGE)
+    if img is None or not img.has_data:
+        return None
+    if img.packed_file is None or img.is_dirty:
+        img.pack()
+    return img
+
+
 def update_sheet(context, img):
     """A plane on the sheet textured with the preview: what the bake made, in
     the 3D view (Solid, Texture color) right under the strokes.  Hidden from
@@ -45,8 +57,8 @@ def update_sheet(context, img):
         ob["pencilvox_sheet"] = True
         ob.hide_render = True
         ob.hide_select = True
-    if ob.name not in scene.collection.objects:
-        scene.collection.objects.link(ob)
+    from . import scene_setup
+    scene_setup.link_to_scene(scene, ob)     # the drawing's collection
     me = ob.data
     z = (info.paper_depth or 0) * vs
     verts = [(0, 0, z), (w, 0, z), (w, h, z), (0, h, z)]

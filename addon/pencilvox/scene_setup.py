@@ -43,15 +43,104 @@ WORLD_COLOR = (0.02, 0.02, 0.02)
 VOLUME_BOUNCES = 16
 
 
+# -- the drawing's layout --------------------------------------------------------
+#
+# A drawing made in the sidebar (Draw on the Sheet) lives in a collection of
+# its own, "Pencilvox", a child of the scene's collection: the Grease Pencil
+# drawing, the viewport sheet, the paper and pigment volumes, the camera, the
+# sun (and the desk of the desk preset).  When that collection is made, the
+# view layer the artist works in excludes every other collection (the startup
+# file's Cube, Camera and Light; objects linked straight to the scene's
+# collection are first moved into "Scene Objects"): nothing is deleted, the
+# outliner's checkbox brings a collection back, into the viewport and the
+# renders alike, lights included.  So a render shows, and is lit by, exactly
+# what the view layer includes: the drawing's collection, the Pencilvox World,
+# and whatever the artist included again.  The guides (the Grease Pencil
+# drawing, the viewport sheet) are hidden from renders, not from the view.
+
+DRAWING_COLLECTION = "Pencilvox"
+DRAWING_COLLECTION_KEY = "pencilvox_drawing_collection"
+SCENE_OBJECTS_COLLECTION = "Scene Objects"
+
+
+def find_drawing_collection(scene):
+    """The scene's drawing collection (a child of its collection), or None."""
+    for coll in scene.collection.children:
+        if coll.get(DRAWING_COLLECTION_KEY):
+            return coll
+    return None
+
+
+def target_collection(scene):
+    """Where Pencilvox puts what it makes in ``scene``: the drawing's collection
+    if there is one, else the scene's collection (imported canvases, batch renders)."""
+    return find_drawing_collection(scene) or scene.collection
+
+
+def link_to_scene(scene, ob):
+    """``ob`` in the scene's target collection (unless the scene has it already)."""
+    if ob.name not in scene.objects:
+        target_collection(scene).objects.link(ob)
+    return ob
+
+
+def _is_pencilvox(ob):
+    return any(k.startswith("pencilvox_") for k in ob.keys()) or \
+        ob.name.startswith(("Pencilvox ", CAMERA_NAME, SUN_NAME))
+
+
+def _layer_collections(lc):
+    yield lc
+    for child in lc.children:
+        yield from _layer_collections(child)
+
+
+def ensure_drawing_collection(scene, view_layer=None):
+    """The drawing's collection, made on first use (returns (collection, made)).
+
+    When it is made: Pencilvox's objects of the scene's own collection move
+    into it, the others into "Scene Objects", and ``view_layer`` (default: the
+    context's) excludes every collection but the drawing's."""
+    coll = find_drawing_collection(scene)
+    if coll is not None:
+        return coll, False
+    coll = bpy.data.collections.new(DRAWING_COLLECTION)
+    coll[DRAWING_COLLECTION_KEY] = True
+    scene.collection.children.link(coll)
+    others = None
+    for ob in list(scene.collection.objects):
+        if _is_pencilvox(ob):
+            dest = coll
+        else:
+            if others is None:
+                others = bpy.data.collections.new(SCENE_OBJECTS_COLLECTION)
+                scene.collection.children.link(others)
+            dest = others
+        dest.objects.link(ob)
+        scene.collection.objects.unlink(ob)
+    view_layer = view_layer or bpy.context.view_layer
+    if view_layer is not None and view_layer in tuple(scene.view_layers):
+        for lc in view_layer.layer_collection.children:
+            lc.exclude = lc.collection != coll
+    return coll, True
+
+
+def planned_info(scene):
+    """A CanvasInfo of the sheet the sidebar describes (before its first bake)."""
+    from .core import canvas_info as ci
+    sh = scene.pencilvox.sheet
+    return ci.CanvasInfo(path="", size_x=int(sh.size_x), size_y=int(sh.size_y),
+                         size_z=2 * int(sh.depth), voxel_size_mm=float(sh.voxel_size_mm),
+                         paper_depth=int(sh.depth))
+
+
 def _object(scene, name, data):
     ob = bpy.data.objects.get(name)
     if ob is None or ob.type != ('CAMERA' if isinstance(data, bpy.types.Camera) else 'LIGHT'):
         ob = bpy.data.objects.new(name, data)
     else:
         ob.data = data
-    if ob.name not in scene.collection.objects:
-        scene.collection.objects.link(ob)
-    return ob
+    return link_to_scene(scene, ob)
 
 
 def _place_camera(scene, cam, f):
@@ -229,8 +318,7 @@ def setup_desk(scene, info, framing_info):
     ob = bpy.data.objects.get(DESK_NAME)
     if ob is None or ob.type != 'MESH':
         ob = bpy.data.objects.new(DESK_NAME, mesh)
-    if ob.name not in scene.collection.objects:
-        scene.collection.objects.link(ob)
+    link_to_scene(scene, ob)
     size = framing_info.desk_size
     w, h = info.sheet_size_m
     ob.location = (w / 2.0, h / 2.0, -0.1 * info.voxel_size_m)
@@ -258,7 +346,18 @@ def apply_preset(scene, canvas_ob, preset="scan", samples=16, resolution=None,
     """
     from .volumes import canvas_info_of
 
-    info = canvas_info_of(canvas_ob)
+    return apply_preset_info(scene, canvas_info_of(canvas_ob), preset=preset, samples=samples,
+                             resolution=resolution, sun_azimuth_deg=sun_azimuth_deg,
+                             sun_elevation_deg=sun_elevation_deg, volume_bounces=volume_bounces,
+                             step_rate=step_rate, denoise=denoise,
+                             denoise_prefilter=denoise_prefilter, seed=seed)
+
+
+def apply_preset_info(scene, info, preset="scan", samples=16, resolution=None,
+                      sun_azimuth_deg=framing.DEFAULT_SUN_AZIMUTH_DEG, sun_elevation_deg=None,
+                      volume_bounces=VOLUME_BOUNCES, step_rate=1.0, denoise=None,
+                      denoise_prefilter=DEFAULT_DENOISE_PREFILTER, seed=0):
+    """apply_preset for a canvas described by ``info`` (planned_info: one not baked yet)."""
     if preset not in framing.PRESETS:
         raise ValueError("unknown preset %r (one of: %s)" % (preset, ", ".join(framing.PRESETS)))
     elevation = framing.preset_sun_elevation(preset) if sun_elevation_deg is None \
@@ -277,6 +376,38 @@ def apply_preset(scene, canvas_ob, preset="scan", samples=16, resolution=None,
                  denoise_prefilter=denoise_prefilter, seed=seed)
     scene["pencilvox_preset"] = preset
     return info
+
+
+def apply_settings(scene, info):
+    """apply_preset_info with the sidebar's render settings (scene.pencilvox)."""
+    settings = scene.pencilvox
+    res = framing.render_resolution(info.size_x, info.size_y, settings.resolution_x)
+    # Denoise: None = with OIDN where this Blender has it; the checkbox turns it off.
+    denoise = None if getattr(settings, "denoise", True) else False
+    return apply_preset_info(scene, info, preset=settings.preset, samples=settings.samples,
+                             resolution=res, sun_azimuth_deg=math.degrees(settings.sun_azimuth),
+                             denoise=denoise)
+
+
+def drawing_layout(scene, drawing_ob=None, view_layer=None):
+    """The layout of the scene's drawing (see DRAWING_COLLECTION above): its
+    collection, made on first use with the scene's camera, sun, world and
+    Cycles set up for the sheet (before its first bake: the sheet the sidebar
+    describes); the guides hidden from renders.  Returns the collection."""
+    coll, made = ensure_drawing_collection(scene, view_layer)
+    for ob in (drawing_ob, bpy.data.objects.get("Pencilvox Sheet")):
+        if ob is not None:
+            if ob.name not in coll.objects:
+                coll.objects.link(ob)
+            if ob.name in scene.collection.objects:
+                scene.collection.objects.unlink(ob)
+            ob.hide_render = True       # guides: in the view, not in renders
+    if made:
+        from .volumes import canvas_info_of, is_canvas
+        paper = scene.pencilvox.paper_object
+        info = canvas_info_of(paper) if is_canvas(paper) else planned_info(scene)
+        apply_settings(scene, info)
+    return coll
 
 
 LAYER_PAPER = "Paper"

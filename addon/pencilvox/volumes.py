@@ -56,9 +56,19 @@ def ensure_openvdb_module():
 
 
 def _load_grids(vol, filepath):
-    if not vol.grids.load():
-        msg = vol.grids.error_message or "unknown error"
-        raise VolumeLoadError("Blender could not load the grids of %s: %s" % (filepath, msg))
+    if vol.grids.load():
+        return
+    # A failed load leaves its message on the datablock for good (3.4, 4.5):
+    # once the file is there, setting filepath again (even "" and back) or
+    # unload() reloads the grids, but error_message stays "... not found" and
+    # load() keeps returning False.  The Properties editor's volume Data tab
+    # calls load() on every redraw, so a look at it while the cache was
+    # missing made Rebuild Canvas fail although it had written the file.
+    # Loaded grids from a file that exists are a success.
+    if vol.grids.is_loaded and len(vol.grids) and os.path.isfile(filepath):
+        return
+    msg = vol.grids.error_message or "unknown error"
+    raise VolumeLoadError("Blender could not load the grids of %s: %s" % (filepath, msg))
 
 
 def store_info(vol, info):
@@ -124,6 +134,25 @@ def path_for_blend(path):
         except ValueError:   # another drive
             return path
     return path
+
+
+def relative_to(path, blend):
+    """``path`` as //relative to the .blend ``blend`` (absolute on another drive)."""
+    try:
+        rel = os.path.relpath(os.path.abspath(path), os.path.dirname(os.path.abspath(blend)))
+    except ValueError:
+        return path
+    return "//" + rel.replace(os.sep, "/")
+
+
+def make_source_relative(vol, blend):
+    """The volume's SOURCE_KEY //relative to the .blend ``blend``, which may not
+    be bpy.data.filepath yet (during the first save).  Its filepath needs no
+    help: Blender makes absolute file paths relative when it writes the file,
+    but not ID properties."""
+    src = vol.get(SOURCE_KEY)
+    if src and not src.startswith("//"):
+        vol[SOURCE_KEY] = relative_to(src, blend)
 
 
 def _new_volume(name, info, filepath):
@@ -269,7 +298,7 @@ def reload_canvas(ob, view_layer=None, filepath=None):
 def update_volumes(context, cache, paper_rewritten=True):
     """Create or reload the paper and pigment volume objects of the scene
     from the bake's cache folder ``cache``."""
-    from . import shading
+    from . import scene_setup, shading
     scene, s = context.scene, context.scene.pencilvox
     canvas_path, pigment_path = bake_job.canvas_paths(cache)
     info = ci.read_canvas_info(canvas_path)
@@ -281,7 +310,7 @@ def update_volumes(context, cache, paper_rewritten=True):
                                             solid_threshold=info.solid_threshold, has_pigment=False)
         vol = _new_volume(PAPER_OBJECT, info, path_for_blend(canvas_path))
         vol.materials.append(mat)
-        paper = _link_object(PAPER_OBJECT, vol, scene.collection, "pencilvox_canvas")
+        paper = _link_object(PAPER_OBJECT, vol, scene_setup.target_collection(scene), "pencilvox_canvas")
         s.paper_object = paper
         _load_grids(paper.data, canvas_path)
     elif paper_rewritten or source_path(paper.data) != os.path.abspath(canvas_path):
@@ -297,7 +326,7 @@ def update_volumes(context, cache, paper_rewritten=True):
         mat = shading.build_pigment_material(PIGMENT_OBJECT, vs, s.pigment_strength)
         vol = _new_volume(PIGMENT_OBJECT, info, path_for_blend(pigment_path))
         vol.materials.append(mat)
-        pig = _link_object(PIGMENT_OBJECT, vol, scene.collection, "pencilvox_pigment")
+        pig = _link_object(PIGMENT_OBJECT, vol, scene_setup.target_collection(scene), "pencilvox_pigment")
         s.pigment_object = pig
         _load_grids(pig.data, pigment_path)
     else:

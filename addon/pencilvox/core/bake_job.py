@@ -54,6 +54,16 @@ def forget_canvas(canvas_path=None):
         _DIRTY.discard(os.path.abspath(canvas_path))
 
 
+def move_canvas(old_path, new_path):
+    """The canvas kept for ``old_path`` is now the one of ``new_path`` (its cache folder moved)."""
+    old, new = os.path.abspath(old_path), os.path.abspath(new_path)
+    if old in _CANVASES:
+        _CANVASES[new] = _CANVASES.pop(old)
+    if old in _DIRTY:
+        _DIRTY.discard(old)
+        _DIRTY.add(new)
+
+
 def is_dirty(canvas_path):
     return os.path.abspath(canvas_path) in _DIRTY
 
