@@ -31,6 +31,7 @@ ap.add_argument("--module-dir", required=True)
 ap.add_argument("--out", required=True)
 ap.add_argument("--timeout", type=float, default=600.0)
 ARGS = ap.parse_args(argv)
+ARGS.out = os.path.abspath(ARGS.out)
 os.makedirs(ARGS.out, exist_ok=True)
 # A clean start: a canvas cache left by an earlier run would make the first bake "up to date".
 import shutil  # noqa: E402
@@ -152,17 +153,27 @@ def steps():
     s.sheet.preset = "small"
     s.sheet.size_x, s.sheet.size_y, s.sheet.depth = 256, 192, 6
     s.sheet.seed = 5
-    cube = bpy.data.objects.get("Cube")     # the artist clears the startup cube
-    if cube is not None:
-        bpy.data.objects.remove(cube)
-    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(ARGS.out, "ui_drawing.blend"))
+    # The startup file's Cube, Camera and Light stay: the drawing gets its own
+    # collection, camera and sun, and the view layer leaves the rest out.
+    # Not saved yet: the first bake goes to the temporary folder.
     with override():
         r = bpy.ops.pencilvox.new_drawing('INVOKE_DEFAULT')
     check("Draw on the Sheet", r == {'FINISHED'} and bpy.context.mode == 'PAINT_GPENCIL',
           "%s, mode %s" % (r, bpy.context.mode))
     yield 0.5
-    from pencilvox import drawing
+    from pencilvox import drawing, scene_setup
     ob = drawing.find_drawing(scene)
+    vl = bpy.context.view_layer
+    startup = [n for n in ("Cube", "Camera", "Light") if n in bpy.data.objects]
+    check("the startup file's objects are kept, out of the view and the renders",
+          len(startup) == 3 and all(n in scene.objects and not bpy.data.objects[n].visible_get(view_layer=vl)
+                                    for n in startup), startup)
+    lights = [o.name for o in scene.objects if o.type == 'LIGHT' and o.visible_get(view_layer=vl)
+              and not o.hide_render]
+    check("the drawing is seen, not rendered; its camera and sun light the sheet",
+          ob.visible_get(view_layer=vl) and ob.hide_render and lights == [scene_setup.SUN_NAME]
+          and scene.camera is not None and scene.camera.name == scene_setup.CAMERA_NAME,
+          "lights %s, camera %s" % (lights, scene.camera))
     brush = scene.tool_settings.gpencil_paint.brush
     if brush is not None:
         brush.size = 8
@@ -220,9 +231,16 @@ def steps():
     check("paper and pigment volumes loaded",
           paper is not None and pig is not None and paper.data.grids.is_loaded
           and "pigment_k" in [g.name for g in pig.data.grids], (paper, pig))
+    unsaved = bake.cache_dir(scene)
+    # The first save: the cache moves from the temporary folder beside the .blend.
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(ARGS.out, "ui_drawing.blend"))
+    yield 0.3
     canvas_path = os.path.join(bake.cache_dir(scene), bake_job.CANVAS_FILE)
-    check("canvas cache beside the .blend",
-          os.path.isfile(canvas_path) and canvas_path.startswith(os.path.abspath(ARGS.out)), canvas_path)
+    check("canvas cache beside the .blend after the first save",
+          os.path.isfile(canvas_path) and canvas_path.startswith(os.path.abspath(ARGS.out))
+          and not os.path.exists(unsaved) and s.bake.cache_dir.startswith("//ui_drawing_pencilvox/")
+          and paper.data.filepath.startswith("//ui_drawing_pencilvox/"),
+          "%s (was %s), stored %s" % (canvas_path, unsaved, s.bake.cache_dir))
     baked_ops = s.bake.baked_operations
     check("all strokes baked", baked_ops == n_after + 6 and baked_ops >= 6, baked_ops)
     redraw()
@@ -317,6 +335,49 @@ def steps():
     yield 1.0
     screenshot("ui_preview.png")
 
+    # -- 6. save, lose the cache, reopen: the sheet shows the baked drawing at
+    # once (the preview is packed); a look at the Paper's Data tab (it loads
+    # the grids: "canvas.vdb not found"), then Rebuild Canvas.
+    import numpy as np
+    blend = bpy.data.filepath
+    bpy.ops.wm.save_mainfile()
+    cache = bake.cache_dir(scene)
+    shutil.rmtree(cache)
+    bpy.ops.wm.open_mainfile(filepath=blend)
+    yield 1.0
+    scene = bpy.context.scene
+    s = scene.pencilvox
+    img = bpy.data.images.get(preview.PREVIEW_IMAGE)
+    px = np.empty(len(img.pixels) if img is not None else 0, np.float32)
+    if img is not None:
+        img.pixels.foreach_get(px)
+    check("the reopened file shows the baked sheet", img is not None and img.packed_file is not None
+          and px.size and float(px.reshape(-1, 4)[:, :3].mean()) > 0.3,
+          "mean %.3f" % (float(px.reshape(-1, 4)[:, :3].mean()) if px.size else -1))
+    paper = s.paper_object
+    vl = bpy.context.view_layer
+    for o in vl.objects:
+        o.select_set(False)
+    paper.select_set(True)
+    vl.objects.active = paper
+    props = [a for a in window().screen.areas if a.type == 'PROPERTIES']
+    if props:
+        props[0].spaces.active.context = 'DATA'
+        props[0].tag_redraw()
+    yield 1.0
+    check("the Data tab tried the missing canvas", props and "not found" in paper.data.grids.error_message,
+          paper.data.grids.error_message)
+    try:
+        with override():
+            r = bpy.ops.pencilvox.restore_canvas()
+    except RuntimeError as exc:
+        r = str(exc)
+    check("Rebuild Canvas after the Data tab", r == {'FINISHED'} and not bake.canvas_missing(scene)
+          and s.pigment_object.data.grids.is_loaded, "%s: %s" % (r, s.bake.status))
+    redraw()
+    yield 1.0
+    screenshot("ui_reopened.png")
+
 
 def main():
     pencilvox.register()
@@ -338,7 +399,7 @@ def main():
             return None
         return delay
 
-    bpy.app.timers.register(tick, first_interval=2.0)
+    bpy.app.timers.register(tick, first_interval=2.0, persistent=True)   # across the reopen
 
 
 main()
