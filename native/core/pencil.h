@@ -14,6 +14,9 @@
 ///     dragged, not dabbed), a column whose top voxel holds talc or pigment
 ///     takes a layer whose thickness grows with the top voxel's share of
 ///     talc and pigment, the lead's binder and the pressure.
+/// A stroke shorter than 2 voxels (or of one point) is a tap: a round dot of
+/// the stroke's width at the middle of its points, where every accessible
+/// column takes an adhesion layer, pressed hardest at the centre.
 /// Lumps are fixed by `attach` with probability `attach`, else by `drop`.
 /// All randomness comes from the operation's own stream.
 #pragma once

@@ -74,4 +74,25 @@ SegmentFootprint segment_footprint(float ax, float ay, float bx, float by, float
   return f;
 }
 
+DotFootprint dot_footprint(float cx, float cy, float width, int nx, int ny) {
+  DotFootprint f{};
+  const float half = 0.5f * width;
+  const int ci = static_cast<int>(std::floor(cx)), cj = static_cast<int>(std::floor(cy));
+  const int i0 = std::min(ci, static_cast<int>(std::floor(cx - half))), i1 = std::max(ci + 1, static_cast<int>(std::ceil(cx + half)));
+  const int j0 = std::min(cj, static_cast<int>(std::floor(cy - half))), j1 = std::max(cj + 1, static_cast<int>(std::ceil(cy + half)));
+  f.bounds = {std::clamp(i0, 0, nx), std::clamp(j0, 0, ny), std::clamp(i1, 0, nx), std::clamp(j1, 0, ny)};
+  for (int j = j0; j < j1; ++j)
+    for (int i = i0; i < i1; ++i) {
+      const float dx = i + 0.5f - cx, dy = j + 0.5f - cy;
+      const float r = std::sqrt(dx * dx + dy * dy);
+      if (!(r < half) && !(i == ci && j == cj)) continue;
+      if (i < 0 || j < 0 || i >= nx || j >= ny) {
+        ++f.clipped;
+        continue;
+      }
+      f.columns.push_back({i, j, r});
+    }
+  return f;
+}
+
 }  // namespace pencilvox

@@ -31,4 +31,20 @@ struct SegmentFootprint {
 /// Lanes of the segment (ax, ay) -> (bx, by) of width w over an nx x ny sheet.
 SegmentFootprint segment_footprint(float ax, float ay, float bx, float by, float width, int nx, int ny);
 
+struct DotColumn {
+  int x, y;
+  float r;  ///< distance of the column's centre from the dot's centre, voxels
+};
+
+/// The round footprint of a tap: the columns whose centres lie within
+/// width / 2 of (cx, cy), and always the column under the centre (a dot
+/// narrower than a voxel still covers one), in row order.
+struct DotFootprint {
+  Rect bounds;                       ///< columns of the sheet it touches
+  std::vector<DotColumn> columns;    ///< on the sheet
+  std::size_t clipped = 0;           ///< columns of the footprint off the sheet
+};
+
+DotFootprint dot_footprint(float cx, float cy, float width, int nx, int ny);
+
 }  // namespace pencilvox

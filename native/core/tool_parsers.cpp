@@ -15,14 +15,16 @@ namespace pencilvox {
 
 namespace {
 
-/// Parses the operation's `points`: at least 2 of [x, y] or [x, y, pressure],
-/// pressure in [0, 1] defaulting to `pressure`.
-std::vector<StrokePoint> parse_stroke_points(JsonObjectReader& r, float pressure) {
+/// Parses the operation's `points`: at least `min_points` of [x, y] or
+/// [x, y, pressure], pressure in [0, 1] defaulting to `pressure`.
+std::vector<StrokePoint> parse_stroke_points(JsonObjectReader& r, float pressure, std::size_t min_points) {
   if (!r.has("points")) fail_at(r.path(), "missing field 'points'");
   const Json& points = r.raw("points");
   const std::string pp = r.field_path("points");
   if (!points.is_array()) fail_at(pp, "must be an array of [x, y] or [x, y, pressure]");
-  if (points.size() < 2) fail_at(pp, fmt::format("a stroke needs at least 2 points, got {}", points.size()));
+  if (points.size() < min_points)
+    fail_at(pp, fmt::format("a stroke needs at least {} point{}, got {}", min_points, min_points == 1 ? "" : "s",
+                            points.size()));
   std::vector<StrokePoint> out;
   out.reserve(points.size());
   for (std::size_t n = 0; n < points.size(); ++n) {
@@ -54,7 +56,7 @@ PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, cons
   s.width = static_cast<float>(r.number("width", 8.0, Range::half_open(0, 512)));
   const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
   s.attach = static_cast<float>(r.number("attach", 0.5, Range::closed(0, 1)));
-  s.points = parse_stroke_points(r, pressure);
+  s.points = parse_stroke_points(r, pressure, 1);  // one point: a tap (ARCHITECTURE 4.3)
   r.done();
   return s;
 }
@@ -70,7 +72,7 @@ WaterStroke parse_water_stroke(const Json& spec, const std::string& path) {
   w.speed = static_cast<float>(r.number("speed", w.speed, Range::closed(0, 1)));
   w.kernel_length = static_cast<float>(r.number("kernel_length", w.kernel_length, Range::closed(0, 4096)));
   const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
-  w.points = parse_stroke_points(r, pressure);
+  w.points = parse_stroke_points(r, pressure, 2);
   r.done();
   return w;
 }

@@ -208,3 +208,106 @@ TEST(Pencil, ContinuingADrawingEqualsDrawingItInOneGo) {
   EXPECT_EQ(stepwise.canvas.total_pigment(), once.canvas.total_pigment());
   EXPECT_EQ(stepwise.document, once.document);
 }
+
+namespace {
+
+std::string tap(const std::string& points, double width = 12, double pressure = 0.8) {
+  return R"({"tool": "pencil", "pencil": "red", "width": )" + std::to_string(width) + R"(, "pressure": )" +
+         std::to_string(pressure) + R"(, "points": )" + points + "}";
+}
+
+struct DotStats {
+  double pigment = 0, far = 0;  ///< all pigment; pigment farther than `reach` from the centre
+  int columns = 0;
+  double sx = 0, sy = 0, sxx = 0, syy = 0;  ///< pigment-weighted moments about the centre
+};
+
+DotStats dot_stats(const Canvas& c, double cx, double cy, double reach) {
+  DotStats s;
+  for (int j = 0; j < c.size_y(); ++j)
+    for (int i = 0; i < c.size_x(); ++i) {
+      const double p = column_pigment(c, i, j);
+      if (p <= 0.0) continue;
+      const double dx = i + 0.5 - cx, dy = j + 0.5 - cy;
+      s.pigment += p;
+      ++s.columns;
+      if (std::hypot(dx, dy) > reach) s.far += p;
+      s.sx += p * dx, s.sy += p * dy, s.sxx += p * dx * dx, s.syy += p * dy * dy;
+    }
+  return s;
+}
+
+}  // namespace
+
+// A tap (a one-point stroke) leaves a round dot of the stroke's width: the
+// parser takes it, pigment lands within the lead's radius, as wide as high,
+// centred on the point.
+TEST(Pencil, AOnePointTapMakesARoundDotOfTheStrokesWidth) {
+  const Document d = doc(kRed, tap("[[128, 96]]"));
+  Drawing dr = make_paper(d);
+  const auto r = apply_operations(dr, d);
+  const DotStats s = dot_stats(dr.canvas, 128, 96, 6.0 + 1.5);  // radius 6, a lump may roll a voxel
+  EXPECT_GT(s.pigment, 1.0);
+  EXPECT_GT(s.columns, 30);  // of the ~113 columns under a lead of width 12
+  EXPECT_LT(s.far, 0.02 * s.pigment);
+  EXPECT_LT(std::abs(s.sx / s.pigment), 1.0);
+  EXPECT_LT(std::abs(s.sy / s.pigment), 1.0);
+  EXPECT_NEAR(s.sxx / s.syy, 1.0, 0.35);  // round, not a streak
+  EXPECT_NEAR(r[0]["footprint_columns"].get<double>(), 3.14159 * 36, 10);
+  EXPECT_NEAR(r[0]["deposited"].get<double>(), dr.canvas.total_pigment(), 1e-6 * s.pigment);
+  EXPECT_EQ(r[0]["peeled"].get<double>(), 0.0);
+}
+
+// A stroke shorter than 2 voxels is a tap too, centred at its middle; one at
+// the same place as a one-point tap of the same pressure lays the same dot.
+TEST(Pencil, AVeryShortStrokeIsATapAtItsMiddle) {
+  const Drawing one = draw_document(doc(kRed, tap("[[128, 96]]")));
+  const Drawing shortest = draw_document(doc(kRed, tap("[[127.5, 96], [128.5, 96]]")));
+  const Drawing still = draw_document(doc(kRed, tap("[[128, 96], [128, 96]]")));
+  EXPECT_GT(shortest.canvas.total_pigment(), 1.0);
+  EXPECT_EQ(shortest.canvas.total_pigment(), one.canvas.total_pigment());
+  EXPECT_EQ(still.canvas.total_pigment(), one.canvas.total_pigment());
+  const DotStats s = dot_stats(shortest.canvas, 128, 96, 7.5);
+  EXPECT_LT(s.far, 0.02 * s.pigment);
+}
+
+// More pressure, a wider lead: a darker, larger dot; a dot narrower than a
+// voxel still marks the column under it.
+TEST(Pencil, TapsFollowPressureAndWidth) {
+  const double light = draw_document(doc(kRed, tap("[[128, 96]]", 12, 0.3))).canvas.total_pigment();
+  const double firm = draw_document(doc(kRed, tap("[[128, 96]]", 12, 0.9))).canvas.total_pigment();
+  const double wide = draw_document(doc(kRed, tap("[[128, 96]]", 24, 0.9))).canvas.total_pigment();
+  EXPECT_GT(firm, 2.0 * light);
+  EXPECT_GT(wide, 2.5 * firm);
+  const Document d = doc(kRed, tap("[[128.5, 96.5, 1]]", 0.5));
+  Drawing dr = make_paper(d);
+  EXPECT_EQ(apply_operations(dr, d)[0]["footprint_columns"].get<int>(), 1);
+}
+
+// A tap partly off the sheet is clipped like a stroke, and one wholly off it
+// draws nothing and fails nothing.
+TEST(Pencil, TapsOffTheSheetAreClipped) {
+  const Document d = doc(kRed, tap("[[0, 0]]") + "," + tap("[[-500, -500]]"));
+  Drawing dr = make_paper(d);
+  const auto r = apply_operations(dr, d);
+  EXPECT_GT(r[0]["clipped_columns"].get<int>(), 60);
+  EXPECT_GT(r[0]["footprint_columns"].get<int>(), 20);
+  EXPECT_EQ(r[1]["footprint_columns"].get<int>(), 0);
+  EXPECT_GT(r[1]["clipped_columns"].get<int>(), 100);
+}
+
+// Taps are seeded like strokes: the same document gives the same voxels
+// whatever the thread count.
+TEST(Pencil, TapsAreDeterministic) {
+  const Document d = doc(kRed, tap("[[60, 50]]") + "," + tap("[[61, 50.5], [62, 51]]") + "," + stroke("red", 0.6));
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return draw_document(d);
+  };
+  const Drawing one = run(1), two = run(2);
+  std::vector<float> a, b;
+  one.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) { a.insert(a.end(), {float(i), float(j), float(k), v.amount}); });
+  two.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) { b.insert(b.end(), {float(i), float(j), float(k), v.amount}); });
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}

@@ -105,8 +105,10 @@ DOCUMENTS = [
      "document:"),
     ("NaN in a point", stroke().replace("[[6, 6], [26, 18]]", "[[NaN, 6], [26, 18]]"), "invalid JSON"),
     # Strokes.
-    ("empty stroke", stroke(points=[]), "operations[0].points: a stroke needs at least 2 points, got 0"),
-    ("one-point stroke", stroke(points=[[5, 5]]), "operations[0].points: a stroke needs at least 2 points, got 1"),
+    ("empty stroke", stroke(points=[]), "operations[0].points: a stroke needs at least 1 point, got 0"),
+    # (a one-point pencil stroke is a tap, a dot: test_pencil.cpp)
+    ("one-point water stroke", doc(operations=[{"tool": "water", "points": [[5, 5]]}]),
+     "operations[0].points: a stroke needs at least 2 points, got 1"),
     ("stroke with no points field", stroke(points=None).replace(', "points": null', ""), "missing field 'points'"),
     ("stroke far outside the sheet", stroke(points=[[1e7, 5], [1e7 + 10, 5]]),
      "operations[0].points[0][0]: must be in [-1000000, 1000000], got 10000000"),
