@@ -214,6 +214,7 @@ def create_drawing(context):
             _slot_index(ob, _gp_material(*TOOL_MATERIALS[tool]))
     sync_palette_materials(scene)
     select_active_pencil(scene)
+    sync_layer_tools(scene, ob)
     ts = scene.tool_settings
     ts.gpencil_stroke_placement_view3d = 'ORIGIN'
     ts.gpencil_sculpt.lock_axis = 'AXIS_Z'      # draw on the sheet's plane (Top, X-Y)
@@ -230,26 +231,97 @@ def stroke_counts(ob):
     return counts
 
 
-def read_strokes(ob, palette):
-    """({tool: [StrokeIn]}, {pencil name: document pencil} of foreign materials)."""
-    layers, foreign = {}, {}
-    for tool in gs.TOOLS:
-        out = layers[tool] = []
-        layer = gp.get_layer(ob.data, gs.LAYER_NAMES[tool])
-        if layer is None:
+def _mix(base, vertex):
+    """A material colour (linear RGBA) with a vertex colour mixed in by its alpha."""
+    f = min(1.0, max(0.0, float(vertex[3]))) if len(vertex) > 3 else 0.0
+    return tuple(float(base[i]) * (1.0 - f) + float(vertex[i]) * f for i in range(3)), f
+
+
+def _colour_pencil(name, rgb_linear):
+    srgb = [_linear_to_srgb(c) for c in rgb_linear]
+    return name, dd.pencil_dict(color=srgb)
+
+
+def stroke_pencils(mat, raw, palette):
+    """What a stroke of material ``mat`` bakes: (line pencil, its document
+    pencil or None for a palette pencil, is the line shown, fill pencil or
+    None, its document pencil).  A palette material is its pencil; any other
+    takes its stroke colour (the points' vertex colour mixed in, as the SVG
+    import colours strokes) and, when it shows a fill, its fill colour."""
+    if mat is None:
+        rgb, f = _mix((0.0, 0.0, 0.0), raw.vertex_color)
+        name, definition = _colour_pencil("No material" if f == 0.0 else "No material %s" % dd.srgb_hex(
+            [_linear_to_srgb(c) for c in rgb]), rgb)
+        return name, definition, True, None, None
+    gpm = mat.grease_pencil
+    name, definition = pencil_of_material(mat, palette)
+    show_line = bool(gpm.show_stroke) if gpm is not None else True
+    fill, fill_def = None, None
+    if definition is not None and gpm is not None:
+        rgb, f = _mix(gpm.color, raw.vertex_color)
+        if f > 0.0:
+            name, definition = _colour_pencil(
+                "%s %s" % (mat.name, dd.srgb_hex([_linear_to_srgb(c) for c in rgb])), rgb)
+    if gpm is not None and gpm.show_fill:
+        rgb, f = _mix(gpm.fill_color, raw.fill_color)
+        base = mat.get("pencilvox_pencil") or mat.name
+        fill, fill_def = _colour_pencil(
+            "%s fill %s" % (base, dd.srgb_hex([_linear_to_srgb(c) for c in rgb])) if f > 0.0
+            else "%s fill" % base, rgb)
+    return name, definition, show_line, fill, fill_def
+
+
+def layer_setting(scene, name):
+    """The panel's tool for a layer (Layers): "AUTO" when it has none."""
+    entry = scene.pencilvox.layer_tools.get(name)
+    return entry.tool if entry is not None else "AUTO"
+
+
+def sync_layer_tools(scene, ob=None):
+    """Gives every layer of the drawing (but the add-on's own) an entry in the
+    panel's Layers list, so its tool can be set; entries of layers that are
+    gone stay (a layer renamed back finds its setting)."""
+    ob = ob or find_drawing(scene)
+    if ob is None:
+        return
+    entries = scene.pencilvox.layer_tools
+    for layer in ob.data.layers:
+        name = gp.layer_name(layer)
+        if name not in gs.RESERVED_LAYERS and entries.get(name) is None:
+            entries.add().name = name
+
+
+def read_strokes(ob, palette, scene=None, skipped=None):
+    """({tool: [StrokeIn]} of the layers named Pencil, Water and Eraser,
+    [StrokeIn] of every other layer in layer order, {pencil name: document
+    pencil} of foreign materials).  Each layer's tool follows gs.layer_tool
+    (the panel's per-layer setting wins); ``skipped`` counts strokes of
+    ignored layers by reason."""
+    layers, others, foreign = {t: [] for t in gs.TOOLS}, [], {}
+    for layer in ob.data.layers:
+        name = gp.layer_name(layer)
+        tool, reason = gs.layer_tool(name, layer_setting(scene, name) if scene is not None else "AUTO")
+        if tool is None:
+            if reason is not None and skipped is not None:
+                n = gp.stroke_count(layer)
+                if n:
+                    gs.count_skip(skipped, reason, n)
             continue
+        out = layers[gs.TOOL_OF_LAYER[name]] if name in gs.TOOL_OF_LAYER else others
         m = matrix_tuple(gp.layer_matrix(ob, layer))
         for st in gp.read_strokes(ob, layer):
-            pencil = None
+            pencil, fill, line = None, None, True
             if tool == "pencil":
                 mat = ob.material_slots[st.material_index].material \
                     if 0 <= st.material_index < len(ob.material_slots) else None
-                pencil, definition = pencil_of_material(mat, palette)
+                pencil, definition, line, fill, fill_def = stroke_pencils(mat, st, palette)
                 if definition is not None:
                     foreign[pencil] = definition
+                if fill_def is not None:
+                    foreign[fill] = fill_def
             out.append(gs.StrokeIn(tool, st.co, st.pressure, st.line_width, st.line_change,
-                                   st.pixel_factor, m, pencil))
-    return layers, foreign
+                                   st.pixel_factor, m, pencil, fill, line))
+    return layers, others, foreign
 
 
 def restore_legacy_strokes(scene):
@@ -288,26 +360,65 @@ def on_depsgraph_update(scene, depsgraph=None):
             return
         for ob in scene.objects:
             if is_drawing(ob):
-                update_order_log(ob.original if hasattr(ob, "original") else ob)
+                ob = ob.original if hasattr(ob, "original") else ob
+                update_order_log(ob)
+                sync_layer_tools(scene, ob)     # a joined drawing's layers appear in the panel
     except ReferenceError:
         pass
 
 
-def document_operations(scene):
+def document_operations(scene, skipped=None):
     """(operations, pencils of foreign materials, new ledger) of the scene's drawing:
-    the imported document's operations first, then the strokes in drawing order."""
+    the imported document's operations first, then the strokes in drawing order.
+    ``skipped``: {(what, reason): count} of what is not baked, filled in."""
     s = scene.pencilvox
     base = json.loads(s.bake.base_document)["operations"] if s.bake.base_document else []
     ob = find_drawing(scene)
     if ob is None:
         return list(base), {}, {}
     palette = {p.name for p in s.pencils}
-    layers, foreign = read_strokes(ob, palette)
+    skipped = {} if skipped is None else skipped
+    layers, others, foreign = read_strokes(ob, palette, scene, skipped)
     log, _counts = update_order_log(ob)
     ledger = json.loads(s.bake.ledger) if s.bake.ledger else {}
     sheet = gs.Sheet(voxel_size_m(scene), gs.inverse(sheet_matrix(scene)))
-    ops, new_ledger, _sigs = gs.convert_drawing(layers, sheet, s.tools_dict(), log, ledger)
-    return list(base) + ops, foreign, new_ledger
+    ops, new_ledger, _sigs = gs.convert_drawing(layers, sheet, s.tools_dict(), log, ledger,
+                                                others=others, skipped=skipped)
+    used = {op.get("pencil") for op in ops}
+    return list(base) + ops, {k: v for k, v in foreign.items() if k in used}, new_ledger
+
+
+_SUMMARY = {}
+
+
+def stroke_summary(scene):
+    """(strokes to bake, {(what, reason): count} not baked) of the scene's
+    drawing, for the panel; cached while the layers' stroke counts and the
+    settings stay the same."""
+    ob = find_drawing(scene)
+    if ob is None:
+        return 0, {}
+    s = scene.pencilvox
+    key = (ob.name, tuple((gp.layer_name(l), gp.stroke_count(l)) for l in ob.data.layers),
+           tuple((e.name, e.tool) for e in s.layer_tools), s.pencil_tool.fills, s.pencil_tool.hatch_spacing,
+           len(ob.material_slots))
+    hit = _SUMMARY.get(scene.name)
+    if hit is not None and hit[0] == key:
+        return hit[1]
+    skipped = {}
+    layers, others, _foreign = read_strokes(ob, {p.name for p in s.pencils}, scene, skipped)
+    total = 0
+    for st in list(others) + [x for t in gs.TOOLS for x in layers[t]]:
+        if not st.co:
+            gs.count_skip(skipped, "fewer than 1 point")
+        elif not st.line and not st.fill_pencil:
+            gs.count_skip(skipped, "its material shows neither line nor fill")
+        else:
+            total += 1
+            if st.fill_pencil and s.pencil_tool.fills != "HATCH":
+                gs.count_skip(skipped, "Fills is set to Leave out", what="fill")
+    _SUMMARY[scene.name] = (key, (total, skipped))
+    return total, skipped
 
 
 def build_document(scene):

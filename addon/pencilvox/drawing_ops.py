@@ -290,6 +290,21 @@ class PENCILVOX_OT_clear_strokes(bpy.types.Operator):
         return {'FINISHED'}
 
 
+class PENCILVOX_OT_sync_layers(bpy.types.Operator):
+    """List every layer of the drawing in the panel's Layers, so that its tool can be set"""
+    bl_idname = "pencilvox.sync_layers"
+    bl_label = "List the Layers"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return drawing.find_drawing(context.scene) is not None
+
+    def execute(self, context):
+        drawing.sync_layer_tools(context.scene)
+        return {'FINISHED'}
+
+
 def menu_import(self, context):
     self.layout.operator(PENCILVOX_OT_import_document.bl_idname, text="Pencilvox drawing (.json)")
 
@@ -300,4 +315,4 @@ def menu_export(self, context):
 
 CLASSES = [PENCILVOX_OT_new_drawing, PENCILVOX_OT_use_tool, PENCILVOX_OT_pencil_add,
            PENCILVOX_OT_pencil_remove, PENCILVOX_OT_import_document, PENCILVOX_OT_export_document,
-           PENCILVOX_OT_clear_imported, PENCILVOX_OT_clear_strokes]
+           PENCILVOX_OT_clear_imported, PENCILVOX_OT_clear_strokes, PENCILVOX_OT_sync_layers]

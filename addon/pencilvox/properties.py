@@ -5,7 +5,8 @@ PencilvoxSettings
   paper, paper_density, pigment_strength, preset, ...   how canvases render
   sheet: PencilvoxPaper          the paper the solver makes (document ``paper``)
   pencils: [PencilvoxPencil]     the palette (document ``pencils``)
-  pencil_tool, water_tool, eraser_tool   settings given to new strokes
+  pencil_tool, water_tool, eraser_tool   settings given to new strokes (pencil: fills too)
+  layer_tools: [PencilvoxLayerTool]   per Grease Pencil layer: bake as Auto/Pencil/Water/Eraser/Ignore
   bake: PencilvoxBakeState       what was baked, where, and the running bake
 """
 import math
@@ -133,9 +134,23 @@ def _pressure_props(tool):
 
 
 class PencilvoxPencilTool(bpy.types.PropertyGroup):
-    __annotations__ = dict(_pressure_props("pencil"), attach=bpy.props.FloatProperty(
-        name="Attach", min=0.0, max=1.0, default=_T["pencil"]["attach"],
-        description="Share of pigment lumps fixed by attach (ballistic), the rest by drop"))
+    __annotations__ = dict(
+        _pressure_props("pencil"),
+        attach=bpy.props.FloatProperty(
+            name="Attach", min=0.0, max=1.0, default=_T["pencil"]["attach"],
+            description="Share of pigment lumps fixed by attach (ballistic), the rest by drop"),
+        fills=bpy.props.EnumProperty(
+            name="Fills", default=_T["pencil"]["fills"],
+            items=[('HATCH', "Hatch", "Fill a filled stroke (an imported SVG's shapes) with parallel "
+                                      "pencil strokes in the fill's colour, clipped to its outline"),
+                   ('LEAVE_OUT', "Leave out", "Bake only the lines; the panel counts the fills left out")],
+            description="What the fills of Grease Pencil materials become"),
+        hatch_spacing=bpy.props.FloatProperty(
+            name="Hatch spacing", min=0.5, max=256.0, default=_T["pencil"]["hatch_spacing"],
+            description="Distance between hatch strokes, voxels (also their width)"),
+        hatch_angle_deg=bpy.props.FloatProperty(
+            name="Hatch angle", min=-360.0, max=360.0, default=_T["pencil"]["hatch_angle_deg"],
+            description="Angle of the hatch strokes against +x (degrees)"))
 
     def to_dict(self):
         return {k: getattr(self, k) for k in _T["pencil"]}
@@ -172,6 +187,20 @@ class PencilvoxEraserTool(bpy.types.PropertyGroup):
 
     def to_dict(self):
         return {k: getattr(self, k) for k in _T["eraser"]}
+
+
+LAYER_TOOL_ITEMS = [
+    ('AUTO', "Auto", gp_strokes.LAYER_RULE),
+    ('PENCIL', "Pencil", "Pencil strokes, each stroke's material its pencil"),
+    ('WATER', "Water", "Water brush strokes"),
+    ('ERASER', "Eraser", "Eraser strokes"),
+    ('IGNORE', "Ignore", "Not baked (guides, references); the panel counts the strokes it skips")]
+
+
+class PencilvoxLayerTool(bpy.types.PropertyGroup):
+    # ``name`` (built in): the Grease Pencil layer's name
+    tool: bpy.props.EnumProperty(name="Bake as", items=LAYER_TOOL_ITEMS, default='AUTO',
+                                 description="What this layer's strokes are baked as. " + gp_strokes.LAYER_RULE)
 
 
 # A path property that holds a //-relative path says so from Blender 4.5 on
@@ -237,6 +266,8 @@ class PencilvoxSettings(bpy.types.PropertyGroup):
     pencil_tool: bpy.props.PointerProperty(type=PencilvoxPencilTool)
     water_tool: bpy.props.PointerProperty(type=PencilvoxWaterTool)
     eraser_tool: bpy.props.PointerProperty(type=PencilvoxEraserTool)
+    layer_tools: bpy.props.CollectionProperty(type=PencilvoxLayerTool, name="Layer tools",
+                                              description="Per Grease Pencil layer (by name): what it bakes as")
     bake: bpy.props.PointerProperty(type=PencilvoxBakeState)
     drawing: bpy.props.PointerProperty(type=bpy.types.Object, name="Drawing",
                                        description="The Grease Pencil drawing whose strokes are baked")
@@ -252,4 +283,4 @@ class PencilvoxSettings(bpy.types.PropertyGroup):
 
 
 CLASSES = [PencilvoxFibers, PencilvoxTalc, PencilvoxPaper, PencilvoxPencil, PencilvoxPencilTool,
-           PencilvoxWaterTool, PencilvoxEraserTool, PencilvoxBakeState, PencilvoxSettings]
+           PencilvoxWaterTool, PencilvoxEraserTool, PencilvoxLayerTool, PencilvoxBakeState, PencilvoxSettings]

@@ -5,7 +5,8 @@ Pencilvox       draw on the sheet, tool buttons, Bake / Preview / Render, status
   Paper         preset, size, depth, seed, voxel size
     Fibers and Talc   the preset's primitives, overridable
   Pencils       the palette
-  Tools         pencil, water and eraser settings for new strokes
+  Tools         pencil, water and eraser settings for new strokes; fills: hatch or leave out
+  Layers        each Grease Pencil layer's tool (gp_strokes.layer_tool's rule)
   Canvas        import a .vdb, shading, render preset
 """
 import bpy
@@ -23,6 +24,11 @@ def _wrapped(col, text, context):
     chars = max(16, int(width / (6.5 * scale)) - 2)
     for line in textwrap.wrap(text, chars):
         col.label(text=line)
+
+
+def skip_lines(skipped):
+    """One line per reason: "3 strokes skipped: layer 'Guides' is set to Ignore"."""
+    return [m for m in gs.skip_message(skipped).split("; ") if m]
 
 
 class _Panel:
@@ -59,11 +65,12 @@ class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
                                ("eraser", 'BRUSH_DATA')):
                 row.operator("pencilvox.use_tool", text=tool.title(), icon=icon,
                              depress=active == gs.LAYER_NAMES[tool]).tool = tool
-            counts = drawing.stroke_counts(ob)
-            total = sum(counts.values())
+            total, skipped = drawing.stroke_summary(scene)
             row = layout.row()
             row.label(text="%d strokes, %d baked" % (total, s.bake.baked_operations), icon='STROKE')
             row.operator("pencilvox.clear_strokes", text="", icon='TRASH')
+            for line in skip_lines(skipped):     # never a stroke dropped silently
+                layout.label(text=line, icon='ERROR')
             if s.bake.base_document:
                 row = layout.row()
                 row.label(text="Imported strokes come first", icon='IMPORT')
@@ -189,7 +196,7 @@ class PENCILVOX_PT_tools(_Panel, bpy.types.Panel):
         s = context.scene.pencilvox
         layout.label(text="Stroke width = brush radius (1 = one voxel)", icon='INFO')
         for title, icon, tool, extra in (
-                ("Pencil", 'GREASEPENCIL', s.pencil_tool, ("attach",)),
+                ("Pencil", 'GREASEPENCIL', s.pencil_tool, ("attach", "fills", "hatch_spacing", "hatch_angle_deg")),
                 ("Water", 'MOD_FLUIDSIM', s.water_tool, ("water", "thickness", "speed", "kernel_length")),
                 ("Eraser", 'BRUSH_DATA', s.eraser_tool, ("softness", "aspect", "angle_deg"))):
             box = layout.box()
@@ -204,6 +211,43 @@ class PENCILVOX_PT_tools(_Panel, bpy.types.Panel):
                 col.prop(tool, "pressure")
             for name in extra:
                 col.prop(tool, name)
+
+
+class PENCILVOX_PT_layers(_Panel, bpy.types.Panel):
+    bl_idname = "PENCILVOX_PT_layers"
+    bl_label = "Layers"
+    bl_parent_id = "PENCILVOX_PT_main"
+    bl_options = {'DEFAULT_CLOSED'}
+
+    @classmethod
+    def poll(cls, context):
+        return drawing.find_drawing(context.scene) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        scene = context.scene
+        ob = drawing.find_drawing(scene)
+        entries = scene.pencilvox.layer_tools
+        missing = False
+        for layer in ob.data.layers:
+            name = gp.layer_name(layer)
+            if name in gs.RESERVED_LAYERS:
+                continue
+            row = layout.row()
+            row.label(text="%s (%d)" % (name, gp.stroke_count(layer)))
+            entry = entries.get(name)
+            tool, _reason = gs.layer_tool(name, entry.tool if entry is not None else "AUTO")
+            if entry is None:
+                missing = True
+                row.label(text="Auto: %s" % tool.title())
+            else:
+                sub = row.row()
+                sub.prop(entry, "tool", text="")
+                if entry.tool == 'AUTO':
+                    sub.label(text=tool.title())
+        if missing:
+            layout.operator("pencilvox.sync_layers", icon='FILE_REFRESH')
+        _wrapped(layout.column(align=True), gs.LAYER_RULE + ".", context)
 
 
 class PENCILVOX_PT_canvas(_Panel, bpy.types.Panel):
@@ -236,4 +280,4 @@ class PENCILVOX_PT_canvas(_Panel, bpy.types.Panel):
 
 
 CLASSES = [PENCILVOX_PT_main, PENCILVOX_PT_paper, PENCILVOX_PT_paper_fibers, PENCILVOX_UL_pencils,
-           PENCILVOX_PT_pencils, PENCILVOX_PT_tools, PENCILVOX_PT_canvas]
+           PENCILVOX_PT_pencils, PENCILVOX_PT_tools, PENCILVOX_PT_layers, PENCILVOX_PT_canvas]

@@ -78,7 +78,9 @@ def test_close_points_merge_and_dab():
     st = _stroke("pencil", [(0, 0), (0.05, 0), (0.1, 0), (5, 0), (5.1, 0)], [0.1, 0.2, 0.3, 0.4, 0.5])
     op = gs.convert_stroke(st, sheet)
     assert [p[:2] for p in op["points"]] == [[0.0, 0.0], [5.1, 0.0]]
-    dab = gs.convert_stroke(_stroke("pencil", [(7, 7)], [0.4]), sheet)
+    tap = gs.convert_stroke(_stroke("pencil", [(7, 7)], [0.4]), sheet)   # the solver makes it a dot
+    assert tap["points"] == [[7.0, 7.0, 0.4]]
+    dab = gs.convert_stroke(_stroke("water", [(7, 7)], [0.4]), sheet)     # water needs two points
     assert len(dab["points"]) == 2 and dab["points"][0][:2] != dab["points"][1][:2]
     assert gs.convert_stroke(_stroke("pencil", [], []), sheet) is None
 
@@ -144,3 +146,70 @@ def test_operation_polyline_round_trip_coordinates():
     back = gs.convert_stroke(st, gs.Sheet(VS))
     assert back["points"] == [[10.0, 11.0, 0.3], [40.5, 12.0, 0.7]]
     assert math.isclose(back["width"], 6)
+
+
+# -- every stroke accounted for: layers, fills, skips ---------------------------
+
+def test_layer_rule():
+    assert gs.layer_tool("Pencil") == ("pencil", None)
+    assert gs.layer_tool("Water") == ("water", None)
+    assert gs.layer_tool("Eraser") == ("eraser", None)
+    assert gs.layer_tool("dependencies.svg") == ("pencil", None)      # a joined drawing's layer
+    assert gs.layer_tool("Guides", "IGNORE") == (None, "layer 'Guides' is set to Ignore")
+    assert gs.layer_tool("Guides", "WATER") == ("water", None)
+    assert gs.layer_tool("Pencil", "ERASER") == ("eraser", None)
+    assert gs.layer_tool("Sheet") == (None, None) and gs.layer_tool("Imported", "PENCIL") == (None, None)
+
+
+def test_hatch_lines_are_clipped_to_the_polygon():
+    square = [(0, 0), (10, 0), (10, 10), (0, 10)]
+    lines = gs.hatch_polygon(square, 2.0, 0.0)
+    assert [l[0][1] for l in lines] == [1.0, 3.0, 5.0, 7.0, 9.0]
+    assert all(l[0][0] == pytest.approx(0.0) and l[1][0] == pytest.approx(10.0) for l in lines)
+    # an L shape (concave): lines through both arms are cut in two where it is open
+    ell = [(0, 0), (10, 0), (10, 4), (4, 4), (4, 10), (0, 10)]
+    for (x0, y0), (x1, y1) in gs.hatch_polygon(ell, 1.0, 90.0):
+        assert y0 == pytest.approx(0.0) and x0 == pytest.approx(x1)
+        assert y1 == pytest.approx(10.0 if x0 < 4 else 4.0)
+    # at 45 degrees every end lies on the outline, every middle inside it
+    for (x0, y0), (x1, y1) in gs.hatch_polygon(square, 1.5, 45.0):
+        for x, y in ((x0, y0), (x1, y1)):
+            assert min(abs(x), abs(x - 10), abs(y), abs(y - 10)) < 1e-9
+        mx, my = (x0 + x1) / 2, (y0 + y1) / 2
+        assert 0 < mx < 10 and 0 < my < 10
+    assert gs.hatch_polygon([(0, 0), (5, 5)], 1.0) == []          # a line has no inside
+
+
+def test_fills_are_hatched_or_counted_and_hidden_lines_not_drawn():
+    sheet = gs.Sheet(VS)
+    box = [(10, 10), (30, 10), (30, 20), (10, 20), (10, 10)]
+    filled = _stroke("pencil", box, [1.0] * 5)
+    filled.fill_pencil, filled.line = "Fill #3b83eb", False
+    empty = _stroke("pencil", [], [])
+    tools = {"pencil": {"hatch_spacing": 2.0, "hatch_angle_deg": 0.0}}
+    skipped = {}
+    ops, ledger, _ = gs.convert_drawing({}, sheet, tools, others=[filled, empty], skipped=skipped)
+    assert [op["pencil"] for op in ops] == ["Fill #3b83eb"] * 5       # no outline: the material hides it
+    assert all(op["width"] == 2.0 and len(op["points"]) == 2 for op in ops)
+    assert [op["points"][0][1] for op in ops] == [11.0, 13.0, 15.0, 17.0, 19.0]
+    assert skipped == {("stroke", "fewer than 1 point"): 1}
+    # the ledger keeps the hatching when the settings change later
+    again, _, _ = gs.convert_drawing({}, sheet, {"pencil": {"hatch_spacing": 5.0}}, others=[filled],
+                                     ledger=ledger)
+    assert again == ops
+    skipped = {}
+    left, _, _ = gs.convert_drawing({}, sheet, {"pencil": {"fills": "LEAVE_OUT"}}, others=[filled],
+                                    skipped=skipped)
+    assert left == [] and skipped == {("fill", "Fills is set to Leave out"): 1}
+    assert gs.skip_message({("stroke", "layer 'Guides' is set to Ignore"): 3,
+                            ("stroke", "fewer than 1 point"): 1}) == \
+        "3 strokes skipped: layer 'Guides' is set to Ignore; 1 stroke skipped: fewer than 1 point"
+
+
+def test_other_layers_come_first_and_keep_their_signatures():
+    sheet = gs.Sheet(VS)
+    a = _stroke("pencil", [(1, 1), (20, 1)], [0.5, 0.5])
+    b = _stroke("pencil", [(1, 5), (20, 5)], [0.5, 0.5])
+    ops, _, sigs = gs.convert_drawing({"pencil": [a]}, sheet, others=[b])
+    assert [op["points"][0][1] for op in ops] == [5.0, 1.0]
+    assert sigs[1] == gs.stroke_signature(a, sheet)

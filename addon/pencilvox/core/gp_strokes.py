@@ -22,6 +22,21 @@ Pressure.  Tablet pressure (``point.pressure``, 0..1) becomes each point's
 pressure, times the tool's pressure factor.  The eraser, whose pats have a
 single pressure, takes the stroke's mean pressure.
 
+Layers.  Every layer of the drawing is baked by one rule (``layer_tool``):
+a layer's own setting (the panel's *Layers*: Pencil, Water, Eraser or
+Ignore) wins; on Auto, the layers named Pencil, Water and Eraser are those
+tools, the add-on's own Sheet (the outline) and Imported (the imported
+document, baked from the document itself) are not strokes, and any other
+layer (joined or imported drawings, guides) is pencil, each stroke's
+material (and vertex colour) its pencil.  Whatever is not baked is counted
+with its reason (``skip_reasons``): nothing is dropped silently.
+
+Fills.  A stroke whose material shows a fill is, on ``fills`` = "HATCH",
+hatched: parallel pencil strokes ``hatch_spacing`` voxels apart at
+``hatch_angle_deg``, clipped to the stroke's polygon (even-odd), in the
+fill's colour (``hatch_polygon``); on "LEAVE_OUT" the fill is counted as
+left out.  A material that hides its line (fill only) bakes no outline.
+
 Drawing order.  Strokes of one layer are in the order they were drawn.  The
 drawing's ``order log`` (a string of tool letters, one per stroke, kept by
 the add-on while the artist draws) says how the layers interleave; strokes
@@ -40,6 +55,12 @@ LOG_CODES = {"pencil": "P", "water": "W", "eraser": "E"}
 CODE_TOOL = {v: k for k, v in LOG_CODES.items()}
 IMPORTED_LAYER = "Imported"
 SHEET_LAYER = "Sheet"
+RESERVED_LAYERS = (SHEET_LAYER, IMPORTED_LAYER)   # the add-on's own: shown, never baked as strokes
+LAYER_SETTINGS = ("AUTO", "PENCIL", "WATER", "ERASER", "IGNORE")
+LAYER_RULE = ("Auto: the layers Pencil, Water and Eraser are those tools; any other layer "
+              "(joined or imported drawings) draws pencil strokes, each stroke's material its "
+              "pencil; Sheet and Imported are the add-on's own and not baked")
+FILL_SETTINGS = ("HATCH", "LEAVE_OUT")
 
 MAX_WIDTH = 512.0
 MIN_WIDTH = 0.25
@@ -50,7 +71,8 @@ MIN_PIXEL_FACTOR = 0.1   # Blender's hard limits of GreasePencil.pixel_factor
 MAX_PIXEL_FACTOR = 30.0
 
 TOOL_DEFAULTS = {
-    "pencil": {"pressure": 0.5, "pressure_factor": 1.0, "use_pressure": True, "attach": 0.5},
+    "pencil": {"pressure": 0.5, "pressure_factor": 1.0, "use_pressure": True, "attach": 0.5,
+               "fills": "HATCH", "hatch_spacing": 4.0, "hatch_angle_deg": 45.0},
     "water": {"thickness": 4.0, "water": 0.7, "pressure": 0.5, "pressure_factor": 1.0,
               "use_pressure": True, "speed": 0.5, "kernel_length": 60.0},
     "eraser": {"softness": 0.7, "pressure": 0.5, "pressure_factor": 1.0, "use_pressure": True,
@@ -148,7 +170,7 @@ class StrokeIn:
     """One Grease Pencil stroke as plain data (what gp_io reads from bpy)."""
 
     def __init__(self, tool, co, pressure, line_width, line_change=0, pixel_factor=1.0,
-                 matrix=IDENTITY, pencil=None):
+                 matrix=IDENTITY, pencil=None, fill_pencil=None, line=True):
         if tool not in TOOLS:
             raise ValueError("unknown tool %r" % (tool,))
         if len(co) != len(pressure):
@@ -161,6 +183,8 @@ class StrokeIn:
         self.pixel_factor = pixel_factor
         self.matrix = matrix
         self.pencil = pencil
+        self.fill_pencil = fill_pencil   # hatched in this pencil when fills are hatched
+        self.line = bool(line)           # False: the material hides the line (a fill only)
 
 
 def _r(v, digits):
@@ -207,9 +231,10 @@ def convert_stroke(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None)
     width = _r(min(MAX_WIDTH, max(MIN_WIDTH, width)), COORD_DIGITS)
     factor = float(settings["pressure_factor"])
     use_pressure = bool(settings["use_pressure"])
-    if len(pts) == 1:  # a dab: a stroke needs two points
+    if len(pts) == 1 and stroke.tool != "pencil":  # a dab: water and eraser strokes need two points
         x, y, p = pts[0]
         pts = [(x - 0.25, y, p), (x + 0.25, y, p)]
+    # (a pencil stroke of one point is a tap: the solver draws a round dot)
 
     def point(x, y, p):
         xy = [_r(x, COORD_DIGITS), _r(y, COORD_DIGITS)]
@@ -247,6 +272,76 @@ def convert_stroke(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None)
             "points": [[_r(q[0], COORD_DIGITS), _r(q[1], COORD_DIGITS)] for q in pts]}
 
 
+def layer_tool(name: str, setting: str = "AUTO"):
+    """(tool or None, reason or None) of a layer: LAYER_RULE.  A reason means
+    its strokes are counted as skipped; (None, None) is one of the add-on's
+    own layers, which hold no strokes of the artist's."""
+    if name in RESERVED_LAYERS:
+        return None, None
+    if setting == "IGNORE":
+        return None, "layer '%s' is set to Ignore" % name
+    if setting in ("PENCIL", "WATER", "ERASER"):
+        return setting.lower(), None
+    return TOOL_OF_LAYER.get(name, "pencil"), None
+
+
+def hatch_polygon(points, spacing, angle_deg=45.0):
+    """Parallel hatch lines clipped to a closed polygon (even-odd rule):
+    [((x0, y0), (x1, y1))], lines ``spacing`` apart at ``angle_deg`` against
+    +x, the first half a spacing inside the polygon's extent."""
+    pts = [(float(p[0]), float(p[1])) for p in points]
+    if len(pts) >= 2 and pts[0] == pts[-1]:
+        pts = pts[:-1]
+    if len(pts) < 3 or not spacing > 0.0:
+        return []
+    a = math.radians(angle_deg)
+    c, s = math.cos(a), math.sin(a)
+    # u along the hatch, w across it
+    uw = [(x * c + y * s, -x * s + y * c) for x, y in pts]
+    w0, w1 = min(q[1] for q in uw), max(q[1] for q in uw)
+    n = int(math.floor((w1 - w0) / spacing + 0.5))
+    if n > 100000:
+        raise ValueError("a fill hatched %g voxels apart needs %d lines: too many" % (spacing, n))
+    lines = []
+    k = 0
+    while True:
+        w = w0 + (k + 0.5) * spacing
+        if w >= w1:
+            break
+        k += 1
+        xs = []
+        for i in range(len(uw)):
+            (u0, v0), (u1, v1) = uw[i], uw[(i + 1) % len(uw)]
+            if (v0 <= w) != (v1 <= w):    # the edge crosses the line (half-open: vertices once)
+                xs.append(u0 + (w - v0) * (u1 - u0) / (v1 - v0))
+        xs.sort()
+        for j in range(0, len(xs) - 1, 2):
+            ua, ub = xs[j], xs[j + 1]
+            if ub - ua <= 1e-9:
+                continue
+            lines.append(((ua * c - w * s, ua * s + w * c), (ub * c - w * s, ub * s + w * c)))
+    return lines
+
+
+def hatch_operations(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None) -> List[Dict]:
+    """The pencil strokes hatching a stroke's fill (none without a fill pencil)."""
+    if not stroke.fill_pencil:
+        return []
+    settings = dict(TOOL_DEFAULTS["pencil"])
+    settings.update((tools or {}).get("pencil", {}))
+    spacing = float(settings["hatch_spacing"])
+    width = _r(min(MAX_WIDTH, max(MIN_WIDTH, spacing)), COORD_DIGITS)
+    pressure = _r(settings["pressure"], PRESSURE_DIGITS)
+    ops = []
+    for (x0, y0), (x1, y1) in hatch_polygon([q[:2] for q in sheet_points(stroke, sheet)], spacing,
+                                            float(settings["hatch_angle_deg"])):
+        ops.append({"tool": "pencil", "pencil": stroke.fill_pencil, "width": width, "pressure": pressure,
+                    "attach": _r(settings["attach"], PRESSURE_DIGITS),
+                    "points": [[_r(x0, COORD_DIGITS), _r(y0, COORD_DIGITS)],
+                               [_r(x1, COORD_DIGITS), _r(y1, COORD_DIGITS)]]})
+    return ops
+
+
 def stroke_signature(stroke: StrokeIn, sheet: Sheet) -> str:
     """Identity of a stroke's geometry (tool, pencil, points, pressures, width):
     a stroke keeps the operation it was first baked with, whatever the tool
@@ -255,7 +350,10 @@ def stroke_signature(stroke: StrokeIn, sheet: Sheet) -> str:
            for x, y, p in sheet_points(stroke, sheet)]
     width = _r(sheet.width_to_voxels(stroke_width_m(stroke.line_width, stroke.line_change,
                                                     stroke.pixel_factor, stroke.matrix)), COORD_DIGITS)
-    text = json.dumps([stroke.tool, stroke.pencil, width, pts], separators=(",", ":"))
+    key = [stroke.tool, stroke.pencil, width, pts]
+    if stroke.fill_pencil or not stroke.line:   # (so strokes without a fill keep their signatures)
+        key += [stroke.fill_pencil, stroke.line]
+    text = json.dumps(key, separators=(",", ":"))
     return hashlib.sha1(text.encode("utf-8")).hexdigest()
 
 
@@ -291,27 +389,65 @@ def drawing_order(log: str, counts: Dict[str, int]) -> List[Tuple[str, int]]:
 
 
 def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=None, log="",
-                    ledger: Optional[Dict[str, Dict]] = None):
-    """All strokes to operations in drawing order.
+                    ledger: Optional[Dict[str, Dict]] = None, others: Sequence[StrokeIn] = (),
+                    skipped: Optional[Dict[str, int]] = None):
+    """All strokes to operations: ``others`` (strokes of the other layers, in
+    layer order) first, then the tool layers' strokes in drawing order.
 
     ``ledger``: signature -> operation of strokes converted before; a known
-    stroke keeps its operation.  Returns (operations, new ledger, signatures).
+    stroke keeps its operation (its hatching under signature + "#fill").
+    ``skipped``: {(what, reason): count} of what was not baked, added to.
+    Returns (operations, new ledger, signatures).
     """
     ledger = ledger or {}
+    fills = ((tools or {}).get("pencil", {}).get("fills") or TOOL_DEFAULTS["pencil"]["fills"])
     counts = {t: len(layers.get(t, ())) for t in TOOLS}
     ops, new_ledger, sigs = [], {}, []
-    for tool, i in drawing_order(log, counts):
-        stroke = layers[tool][i]
+    strokes = list(others) + [layers[tool][i] for tool, i in drawing_order(log, counts)]
+    for stroke in strokes:
         sig = stroke_signature(stroke, sheet)
-        op = ledger.get(sig)
-        if op is None:
-            op = convert_stroke(stroke, sheet, tools)
-        if op is None:
-            continue
-        new_ledger[sig] = op
-        ops.append(op)
-        sigs.append(sig)
+        baked = False
+        if stroke.line:
+            op = ledger.get(sig)
+            if op is None:
+                op = convert_stroke(stroke, sheet, tools)
+            if op is not None:
+                new_ledger[sig] = op
+                ops.append(op)
+                sigs.append(sig)
+                baked = True
+        if stroke.fill_pencil and fills == "HATCH":
+            hatch = ledger.get(sig + "#fill")
+            if hatch is None:
+                hatch = {"tool": "hatch", "operations": hatch_operations(stroke, sheet, tools)}
+            new_ledger[sig + "#fill"] = hatch
+            ops.extend(hatch["operations"])
+            baked = baked or bool(hatch["operations"])
+            if not hatch["operations"] and skipped is not None and stroke.co:
+                count_skip(skipped, "smaller than its hatching's spacing", what="fill")
+        elif stroke.fill_pencil and skipped is not None:
+            count_skip(skipped, "Fills is set to Leave out", what="fill")
+            baked = True   # (counted: not twice as an empty stroke)
+        if not baked and skipped is not None and not stroke.co:
+            count_skip(skipped, "fewer than 1 point")
+        elif not baked and skipped is not None and not stroke.line and not stroke.fill_pencil:
+            count_skip(skipped, "its material shows neither line nor fill")
     return ops, new_ledger, sigs
+
+
+def count_skip(counts, reason, n=1, what="stroke"):
+    counts[(what, reason)] = counts.get((what, reason), 0) + n
+
+
+def skip_message(skipped) -> str:
+    """"3 strokes skipped: layer 'Guides' is set to Ignore; 1 fill left out: ..."
+    of {(what, reason): count} (what: "stroke" or "fill")."""
+    parts = []
+    for (what, reason), n in sorted(skipped.items(), key=lambda kv: (-kv[1], kv[0])):
+        if n > 0:
+            verb = "left out" if what == "fill" else "skipped"
+            parts.append("%d %s%s %s: %s" % (n, what, "" if n == 1 else "s", verb, reason))
+    return "; ".join(parts)
 
 
 # -- operations back to strokes (imported documents shown in Grease Pencil) --

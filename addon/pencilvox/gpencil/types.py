@@ -14,6 +14,10 @@ class RawStroke(NamedTuple):
     line_change: float
     pixel_factor: float
     material_index: int
+    # Vertex colours (RGBA, linear; A: how much it replaces the material's colour),
+    # as Blender's SVG import colours its strokes: the points' mean, and the fill's.
+    vertex_color: Sequence = (0.0, 0.0, 0.0, 0.0)
+    fill_color: Sequence = (0.0, 0.0, 0.0, 0.0)
 
 
 class NewStroke(NamedTuple):

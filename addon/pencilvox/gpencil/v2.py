@@ -62,11 +62,15 @@ def read_strokes(ob, layer):
         n = len(st.points)
         co = np.empty(3 * n, np.float32)
         pr = np.empty(n, np.float32)
+        vc = np.zeros(4 * n, np.float32)
         if n:
             st.points.foreach_get("co", co)
             st.points.foreach_get("pressure", pr)
+            st.points.foreach_get("vertex_color", vc)
+        mean = tuple(float(c) for c in vc.reshape(-1, 4).mean(axis=0)) if n else (0.0, 0.0, 0.0, 0.0)
         out.append(RawStroke(co.reshape(-1, 3).tolist(), pr.tolist(), st.line_width,
-                             layer.line_change, ob.data.pixel_factor, st.material_index))
+                             layer.line_change, ob.data.pixel_factor, st.material_index,
+                             mean, tuple(st.vertex_color_fill)))
     return out
 
 

@@ -107,6 +107,8 @@ def read_strokes(ob, layer):
     radius = attribute_values(d.attributes, "radius", "value", n, 1, DEFAULT_RADIUS)
     opacity = attribute_values(d.attributes, "opacity", "value", n, 1, DEFAULT_OPACITY)
     mats = attribute_values(d.attributes, "material_index", "value", len(offsets) - 1, 1, 0, np.int32)
+    vcol = attribute_values(d.attributes, "vertex_color", "color", n, 4, 0.0).reshape(-1, 4)
+    fcol = attribute_values(d.attributes, "fill_color", "color", len(offsets) - 1, 4, 0.0).reshape(-1, 4)
     offset = float(layer.radius_offset)
     out = []
     for i in range(len(offsets) - 1):
@@ -115,7 +117,9 @@ def read_strokes(ob, layer):
         # line_width + line_change, at pixel factor 1: the diameter in millimetres
         # of object units (gp_strokes.stroke_width_m divides by 1000).
         out.append(RawStroke(pos[a:b].tolist(), np.clip(opacity[a:b], 0.0, 1.0).tolist(),
-                             2000.0 * r, 2000.0 * offset, 1.0, int(mats[i])))
+                             2000.0 * r, 2000.0 * offset, 1.0, int(mats[i]),
+                             tuple(float(c) for c in vcol[a:b].mean(axis=0)) if b > a else (0.0,) * 4,
+                             tuple(float(c) for c in fcol[i])))
     return out
 
 
