@@ -81,17 +81,24 @@ def _world(scene, x, y):
     return Matrix(drawing.sheet_matrix(scene)) @ Vector((x * vs, y * vs, 7 * vs))
 
 
-def add_stroke(scene, tool, points, pressures=None, line_width=6, material=None, radii=None):
+def add_stroke(scene, tool, points, pressures=None, line_width=6, material=None, radii=None, layer=None):
     """A Grease Pencil stroke on the drawing's tool layer, at sheet voxel
     coordinates, written through this Blender's own Grease Pencil API (not the
-    add-on's adapter).  ``line_width``: the width in voxels (v2: line width,
+    add-on's adapter); ``layer``: another layer's name (created if missing).  ``line_width``: the width in voxels (v2: line width,
     which the drawing's scale makes one voxel per unit; v3: each point's
     radius is half of it, or ``radii`` (voxels) per point); pressure: v2's
     point pressure, v3's point opacity."""
     from pencilvox import drawing
     from pencilvox.core import gp_strokes as gs
     ob = drawing.find_drawing(scene)
-    layer = ob.data.layers[gs.LAYER_NAMES[tool]]
+    name = layer or gs.LAYER_NAMES[tool]
+    layer = ob.data.layers.get(name)
+    if layer is None:
+        layer = ob.data.layers.new(name)
+        if GPV3:
+            layer.frames.new(scene.frame_current)
+        else:
+            layer.frames.new(scene.frame_current)
     pressures = [0.5] * len(points) if pressures is None else pressures
     if material is not None:
         mat_index = [m for m in ob.data.materials].index(material)
