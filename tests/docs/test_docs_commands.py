@@ -75,8 +75,10 @@ SKIP = {
         "builds the ASan tree (minutes); scripts/sanitize.sh, stage 2 of scripts/run-tests.sh, runs the same build",
     "scripts/sanitize.sh": "stage 2 of scripts/run-tests.sh, which runs it after ctest (an ASan build of its own)",
     'FUZZ_FLAGS="-fork=2" scripts/fuzz.sh 3600': "an hour of fuzzing; stage 3 of scripts/run-tests.sh runs fuzz.sh 60",
-    "scripts/bench-table.py --build-dir build-bench [--cycles]":
-        "a measurement: minutes of both cores (and an 800 x 600 Cycles render with --cycles)",
+    "scripts/bench-table.py --build-dir build-bench --repetitions 5":
+        "a measurement: minutes of both cores (docs/PERFORMANCE.md)",
+    "scripts/bench-table.py --build-dir build-bench --cycles --only Cycles":
+        "a measurement: the pumpkin's 800 x 600 Cycles render, minutes of both cores (docs/PERFORMANCE.md)",
     "scripts/bench-scaling.py --build-dir build-bench": "a measurement: minutes of both cores and up to 5 GiB",
     'xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup -noaudio --enable-event-simulate '
     "--python blender_tests/ui/ui_test.py -- --module-dir build/native/python --out /tmp/pencilvox-ui":
