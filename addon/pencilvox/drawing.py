@@ -11,6 +11,7 @@ Grease Pencil material "PV <name>" carrying ``pencilvox_pencil``: a stroke's
 material is its pencil.
 """
 import json
+import uuid
 
 import bpy
 import numpy as np
@@ -26,6 +27,8 @@ from .gpencil import legacy
 DRAWING_NAME = "Pencilvox Drawing"
 MATERIAL_PREFIX = "PV "
 ORDER_KEY = "pencilvox_order"
+PENCIL_UID_KEY = "pencilvox_pencil_uid"          # the material's pencil (PencilvoxPencil.uid)
+PENCIL_DEFINITION_KEY = "pencilvox_pencil_definition"   # a removed pencil's document pencil
 SHEET_MATERIAL = "PV Sheet outline"
 TOOL_MATERIALS = {"water": ("PV Water", (0.25, 0.55, 1.0, 0.6)),
                   "eraser": ("PV Eraser", (1.0, 0.55, 0.8, 0.6))}
@@ -67,25 +70,44 @@ def sheet_matrix(scene):
 
 # -- palette ------------------------------------------------------------------
 
+def new_pencil(scene, name):
+    """A palette pencil named ``name`` (made unique), with an id of its own."""
+    p = scene.pencilvox.pencils.add()
+    p.uid = uuid.uuid4().hex
+    p.name = unique_pencil_name(scene, name, exclude=p)
+    return p
+
+
 def ensure_default_palette(scene):
     s = scene.pencilvox
     if len(s.pencils):
         return
     for name, rgb, hardness, binder, soluble in dd.DEFAULT_PALETTE:
-        p = s.pencils.add()
-        p.name = name
+        p = new_pencil(scene, name)
         p.color = rgb
         p.hardness, p.binder, p.water_soluble = hardness, binder, soluble
 
 
-def unique_pencil_name(scene, base="Pencil"):
-    names = {p.name for p in scene.pencilvox.pencils}
+def unique_pencil_name(scene, base="Pencil", exclude=None):
+    """``base``, or ``base 2``, ``base 3``...: a name no other pencil has."""
+    names = {p.name for p in scene.pencilvox.pencils if exclude is None or p != exclude}
+    base = base.strip() or "Pencil"
     if base not in names:
         return base
     i = 2
     while "%s %d" % (base, i) in names:
         i += 1
     return "%s %d" % (base, i)
+
+
+def pencil_renamed(pencil, scene):
+    """The palette's name update: the name stays unique and non-empty, and the
+    pencil's material (and so the strokes drawn with it) follows the new name."""
+    name = unique_pencil_name(scene, pencil.name, exclude=pencil)
+    if name != pencil.name:
+        pencil.name = name          # runs this update again, with the unique name
+        return
+    sync_palette_materials(scene)
 
 
 def _gp_material(name, rgba, pencil=None):
@@ -100,10 +122,39 @@ def _gp_material(name, rgba, pencil=None):
     return mat
 
 
+def _material_of_uid(uid):
+    for mat in bpy.data.materials:
+        if mat.get(PENCIL_UID_KEY) == uid:
+            return mat
+    return None
+
+
 def pencil_material(pencil):
+    """The pencil's Grease Pencil material "PV <name>", found by the pencil's
+    id (so a renamed pencil keeps its material and its strokes): created,
+    renamed, recolored as the palette says."""
+    if not pencil.uid:
+        pencil.uid = uuid.uuid4().hex
+    name = MATERIAL_PREFIX + pencil.name
+    mat = _material_of_uid(pencil.uid)
+    if mat is None:
+        old = bpy.data.materials.get(name)
+        # A material of this name from before pencils had ids, made for this
+        # pencil: adopted.  Else a new one (Blender suffixes a taken name).
+        if old is not None and old.is_grease_pencil and PENCIL_UID_KEY not in old \
+                and old.get("pencilvox_pencil", pencil.name) == pencil.name:
+            mat = old
+        else:
+            mat = bpy.data.materials.new(name)
+            bpy.data.materials.create_gpencil_data(mat)
+        mat[PENCIL_UID_KEY] = pencil.uid
+    if mat.name != name and not mat.name.startswith(name + "."):
+        mat.name = name
     rgb = pencil.display_srgb()
-    return _gp_material(MATERIAL_PREFIX + pencil.name,
-                        tuple(_srgb_to_linear(c) for c in rgb) + (1.0,), pencil.name)
+    mat.grease_pencil.color = tuple(_srgb_to_linear(c) for c in rgb) + (1.0,)
+    mat.grease_pencil.show_fill = False
+    mat["pencilvox_pencil"] = pencil.name
+    return mat
 
 
 def _slot_index(ob, mat):
@@ -120,39 +171,77 @@ def select_tool_material(ob, tool):
 
 
 def sync_palette_materials(scene):
-    """Give every palette pencil its material on the drawing (color follows the palette)."""
+    """Give every palette pencil its material on the drawing (name and color
+    follow the palette), and keep the active pencil's the one drawn with."""
     ob = find_drawing(scene)
     for p in scene.pencilvox.pencils:
         mat = pencil_material(p)
         if ob is not None:
             _slot_index(ob, mat)
+    select_active_pencil(scene, layer=False)
 
 
-def select_active_pencil(scene):
+def select_active_pencil(scene, layer=True):
+    """The active pencil's material becomes the drawing's active one (what new
+    strokes are drawn with); with ``layer``, the Pencil layer the active one."""
     s = scene.pencilvox
     ob = find_drawing(scene)
     if ob is None or not (0 <= s.active_pencil < len(s.pencils)):
         return
     mat = pencil_material(s.pencils[s.active_pencil])
+    if not layer:
+        active = gp.active_layer(ob.data)
+        if active is not None and gp.layer_name(active) != gs.LAYER_NAMES["pencil"]:
+            return      # drawing with water or the eraser: their material stays
     ob.active_material_index = _slot_index(ob, mat)
-    layer = gp.get_layer(ob.data, gs.LAYER_NAMES["pencil"])
-    if layer is not None:
-        gp.set_active_layer(ob.data, layer)
+    if layer:
+        pencil_layer = gp.get_layer(ob.data, gs.LAYER_NAMES["pencil"])
+        if pencil_layer is not None:
+            gp.set_active_layer(ob.data, pencil_layer)
 
 
-def pencil_of_material(mat, palette):
-    """(pencil name, document pencil or None when it is a palette pencil)."""
+def remove_pencil(scene, index):
+    """Remove a palette pencil.  Its material keeps the pencil's definition, so
+    the strokes drawn with it still bake as that pencil."""
+    s = scene.pencilvox
+    p = s.pencils[index]
+    mat = pencil_material(p)
+    mat[PENCIL_DEFINITION_KEY] = json.dumps(p.to_dict(), sort_keys=True)
+    s.pencils.remove(index)
+    s.active_pencil = max(0, min(s.active_pencil, len(s.pencils) - 1))
+    select_active_pencil(scene, layer=False)
+
+
+def pencil_of_material(mat, palette, uids=None):
+    """(pencil name, document pencil or None when it is a palette pencil).
+
+    ``palette``: the palette's pencil names; ``uids``: {pencil id: name}.  A
+    material is its pencil's by id first (the pencil may have been renamed),
+    then by name (materials from before pencils had ids)."""
     if mat is None:
         return None, None
+    uids = uids or {}
+    uid = mat.get(PENCIL_UID_KEY)
     name = mat.get("pencilvox_pencil") or mat.name
-    if name in palette:
-        return name, None
-    if mat.name.startswith(MATERIAL_PREFIX) and mat.name[len(MATERIAL_PREFIX):] in palette:
-        return mat.name[len(MATERIAL_PREFIX):], None
+    if uid is not None:
+        if uid in uids:
+            return uids[uid], None
+        # The pencil was removed: baked as it was (else as its color), under
+        # a name the palette has not taken meanwhile.
+        if name in palette:
+            name = mat.name if mat.name not in palette else "%s (removed)" % mat.name
+        if PENCIL_DEFINITION_KEY in mat:
+            return name, json.loads(mat[PENCIL_DEFINITION_KEY])
+    else:
+        if name in palette:
+            return name, None
+        if mat.name.startswith(MATERIAL_PREFIX) and mat.name[len(MATERIAL_PREFIX):] in palette:
+            return mat.name[len(MATERIAL_PREFIX):], None
+        name = mat.name
     # A material the palette does not know: a pencil of its color, default lead.
     col = mat.grease_pencil.color if mat.grease_pencil else (0.0, 0.0, 0.0, 1.0)
     srgb = [_linear_to_srgb(c) for c in col[:3]]
-    return mat.name, dd.pencil_dict(color=srgb)
+    return name, dd.pencil_dict(color=srgb)
 
 
 def _linear_to_srgb(c):
@@ -230,8 +319,10 @@ def stroke_counts(ob):
     return counts
 
 
-def read_strokes(ob, palette):
-    """({tool: [StrokeIn]}, {pencil name: document pencil} of foreign materials)."""
+def read_strokes(ob, palette, uids=None):
+    """({tool: [StrokeIn]}, {pencil name: document pencil} of foreign materials).
+
+    ``palette``: the palette's pencil names; ``uids``: {pencil id: name}."""
     layers, foreign = {}, {}
     for tool in gs.TOOLS:
         out = layers[tool] = []
@@ -244,7 +335,7 @@ def read_strokes(ob, palette):
             if tool == "pencil":
                 mat = ob.material_slots[st.material_index].material \
                     if 0 <= st.material_index < len(ob.material_slots) else None
-                pencil, definition = pencil_of_material(mat, palette)
+                pencil, definition = pencil_of_material(mat, palette, uids)
                 if definition is not None:
                     foreign[pencil] = definition
             out.append(gs.StrokeIn(tool, st.co, st.pressure, st.line_width, st.line_change,
@@ -302,7 +393,8 @@ def document_operations(scene):
     if ob is None:
         return list(base), {}, {}
     palette = {p.name for p in s.pencils}
-    layers, foreign = read_strokes(ob, palette)
+    uids = {p.uid: p.name for p in s.pencils if p.uid}
+    layers, foreign = read_strokes(ob, palette, uids)
     log, _counts = update_order_log(ob)
     ledger = json.loads(s.bake.ledger) if s.bake.ledger else {}
     sheet = gs.Sheet(voxel_size_m(scene), gs.inverse(sheet_matrix(scene)))

@@ -128,15 +128,13 @@ class PENCILVOX_OT_pencil_add(bpy.types.Operator):
 
     def execute(self, context):
         s = context.scene.pencilvox
-        p = s.pencils.add()
-        p.name = drawing.unique_pencil_name(context.scene)
-        s.active_pencil = len(s.pencils) - 1
-        drawing.sync_palette_materials(context.scene)
+        drawing.new_pencil(context.scene, "Pencil")
+        s.active_pencil = len(s.pencils) - 1      # its update selects the pencil's material
         return {'FINISHED'}
 
 
 class PENCILVOX_OT_pencil_remove(bpy.types.Operator):
-    """Remove the active pencil from the palette (strokes drawn with it keep its material)"""
+    """Remove the active pencil from the palette (strokes drawn with it keep its material and bake as it was)"""
     bl_idname = "pencilvox.pencil_remove"
     bl_label = "Remove Pencil"
     bl_options = {'REGISTER', 'UNDO'}
@@ -147,9 +145,7 @@ class PENCILVOX_OT_pencil_remove(bpy.types.Operator):
         return 0 <= s.active_pencil < len(s.pencils)
 
     def execute(self, context):
-        s = context.scene.pencilvox
-        s.pencils.remove(s.active_pencil)
-        s.active_pencil = max(0, min(s.active_pencil, len(s.pencils) - 1))
+        drawing.remove_pencil(context.scene, context.scene.pencilvox.active_pencil)
         return {'FINISHED'}
 
 
@@ -172,8 +168,7 @@ def apply_document(context, doc):
     for k, v in (ps["talc"] or {}).items():
         setattr(sh.talc, k, v)
     for name, definition in doc.get("pencils", {}).items():
-        p = s.pencils.get(name) or s.pencils.add()
-        p.name = name
+        p = s.pencils.get(name) or drawing.new_pencil(scene, name)
         if "color" in definition:
             p.color_mode = 'COLOR'
             p.color = dd.hex_srgb(definition["color"])

@@ -28,6 +28,11 @@ def _palette_changed(self, context):
     drawing.sync_palette_materials(context.scene)
 
 
+def _pencil_renamed(self, context):
+    from . import drawing
+    drawing.pencil_renamed(self, context.scene)
+
+
 def _active_pencil_changed(self, context):
     from . import drawing
     drawing.select_active_pencil(context.scene)
@@ -78,7 +83,12 @@ class PencilvoxPaper(bpy.types.PropertyGroup):
 
 
 class PencilvoxPencil(bpy.types.PropertyGroup):
-    # ``name`` (built in) is the pencil's key in the document.
+    # ``name`` is the pencil's key in the document: the built-in one (same
+    # storage), with an update that keeps it unique and renames its material.
+    name: bpy.props.StringProperty(name="Name", update=_pencil_renamed,
+                                   description="The pencil's name in the document")
+    uid: bpy.props.StringProperty(name="Id", options={'HIDDEN'},
+                                  description="Ties the pencil to its material whatever its name")
     color_mode: bpy.props.EnumProperty(
         name="Color from", default='COLOR', update=_palette_changed,
         items=[('COLOR', "Color", "An sRGB color, inverted to Kubelka-Munk K and S"),
