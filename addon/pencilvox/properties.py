@@ -19,6 +19,7 @@ PAPER_ITEMS = [(key,) + transfer.PAPER_LABELS[key] for key in transfer.PAPER_PRE
 PRESET_ITEMS = framing.PRESET_LABELS   # data/render_options.json
 SHEET_PRESET_ITEMS = [(name, label, "%s (preset sheet %d x %d)" % (desc, size[0], size[1]))
                       for name, label, size, desc in dd.PAPER_PRESETS]
+_VOXEL = dd.SHEET_FIELDS["voxel_size_mm"]        # the document's range is the panel's
 PIGMENT_ITEMS = [(n, n.replace("_", " ").title(), "Curtis et al. 1997 Kubelka-Munk coefficients")
                  for n in dd.PIGMENT_NAMES]
 
@@ -65,9 +66,11 @@ class PencilvoxPaper(bpy.types.PropertyGroup):
                                  description="Paper layers (voxels)")
     seed: bpy.props.IntProperty(name="Seed", min=0, default=1,
                                 description="Every random choice of the paper and the strokes derives from it")
-    voxel_size_mm: bpy.props.FloatProperty(name="Voxel size", min=0.001, max=10.0, default=0.02,
-                                           precision=3, step=0.1,
-                                           description="Physical voxel size in millimetres")
+    voxel_size_mm: bpy.props.FloatProperty(name="Voxel size", min=_VOXEL["min"], max=_VOXEL["max"],
+                                           default=_VOXEL["default"], precision=3, step=0.1,
+                                           description="Physical voxel size in millimetres "
+                                                       "(%g to %g: data/paper_presets.json)"
+                                                       % (_VOXEL["min"], _VOXEL["max"]))
     custom_fibers: bpy.props.BoolProperty(name="Custom fibers", default=False,
                                           description="Override the preset's pulp fiber parameters")
     fibers: bpy.props.PointerProperty(type=PencilvoxFibers)

@@ -54,8 +54,13 @@ def test_paper_tables_are_the_files():
 def test_sheet_ranges_are_the_files():
     with pytest.raises(ValueError, match=r"depth must be in \[1, 255\]"):
         dd.paper_dict(depth=256)
-    with pytest.raises(ValueError, match=r"voxel_size_mm must be in \(0, 10\]"):
+    with pytest.raises(ValueError, match=r"voxel_size_mm must be in \[0.015, 10\]"):
         dd.paper_dict(voxel_size_mm=0.0)
+    # Pinned: the smallest voxel OpenVDB's transform takes (its volume at least
+    # 3e-15 m^3: 0.01443 mm; blender_tests/workflow/test_voxel_limits.py bakes
+    # and renders both ends).
+    f = dd.SHEET_FIELDS["voxel_size_mm"]
+    assert (f["min"], f["max"], f.get("min_exclusive", False)) == (0.015, 10, False)
 
 
 def test_pigments_are_the_file():

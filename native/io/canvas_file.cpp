@@ -199,7 +199,17 @@ PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr&
 }
 
 openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
-  return openvdb::math::Transform::createLinearTransform(double(c.shape().voxel_size_mm) / 1000.0);
+  // The grids' transform is in metres. OpenVDB refuses a scale map whose
+  // determinant (the voxel's volume) is under 3 x its double tolerance, an edge
+  // of 1.443e-5 m: the document's range (data/paper_presets.json) starts above
+  // it; a canvas read from an older file may not, and is refused by name here.
+  const double edge_m = double(c.shape().voxel_size_mm) / 1000.0;
+  const double min_edge_m = std::cbrt(3.0 * openvdb::math::Tolerance<double>::value());
+  if (!(edge_m >= min_edge_m))
+    throw InputError(fmt::format("paper.voxel_size_mm: a voxel of {} mm is smaller than OpenVDB can store "
+                                 "(at least {:.5f} mm)",
+                                 c.shape().voxel_size_mm, min_edge_m * 1000.0));
+  return openvdb::math::Transform::createLinearTransform(edge_m);
 }
 
 }  // namespace

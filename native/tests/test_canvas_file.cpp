@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/paper_params.h"
 #include "io/canvas_file.h"
 #include "tests/paper_fixture.h"
 
@@ -146,4 +147,31 @@ TEST_F(CanvasFile, TheCheapCheckReadsNoVoxels) {
   fs::copy_file(path("a.vdb"), path("cut.vdb"));
   fs::resize_file(path("cut.vdb"), fs::file_size(path("a.vdb")) / 2);
   EXPECT_EQ(check_error(path("cut.vdb")).rfind(path("cut.vdb") + ": ", 0), 0u);
+}
+
+// The smallest voxel the document allows (data/paper_presets.json) is one
+// OpenVDB's transform takes; a smaller one (a canvas from an older file) is
+// refused naming the voxel size, not with OpenVDB's "Non-zero scale values".
+TEST_F(CanvasFile, SmallestDocumentVoxelWritesAndSmallerIsRefusedByName) {
+  const double min_mm = paper_field(paper_fields().sheet, "voxel_size_mm").min;
+  EXPECT_DOUBLE_EQ(min_mm, 0.015);
+  Drawing d = make_paper(pencilvox::testing::small_paper_document(
+      2, R"("size": [16, 12], "depth": 2, "voxel_size_mm": 0.015)"));
+  write_drawing_vdb(d, path("min.vdb"));
+  write_pigment_vdb(d, path("min-pigment.vdb"));
+  EXPECT_FLOAT_EQ(read_drawing_vdb(path("min.vdb")).canvas.shape().voxel_size_mm, 0.015f);
+
+  CanvasShape shape = d.canvas.shape();
+  shape.voxel_size_mm = 0.0144f;
+  Drawing small{d.document, 0, Canvas(shape)};
+  try {
+    write_drawing_vdb(small, path("small.vdb"));
+    FAIL() << "a 0.0144 mm voxel was written";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("paper.voxel_size_mm: a voxel of 0.0144 mm is smaller than OpenVDB "
+                                         "can store (at least 0.01442 mm)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(path("small.vdb")));
 }

@@ -88,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"(, "paper": {"size": [100, 0]})", "paper.size[1]: must be in [1, 32768], got 0"},
         BadCase{R"(, "paper": {"size": [100.5, 10]})", "paper.size[0]: must be an integer, got 100.5"},
         BadCase{R"(, "paper": {"depth": 0})", "paper.depth: must be in [1, 255], got 0"},
-        BadCase{R"(, "paper": {"voxel_size_mm": -1})", "paper.voxel_size_mm: must be in (0, 10], got -1"},
+        BadCase{R"(, "paper": {"voxel_size_mm": -1})", "paper.voxel_size_mm: must be in [0.015, 10], got -1"},
         BadCase{R"(, "paper": {"preset": "linen"})",
                 "paper.preset: unknown paper preset 'linen' (known: table1-1, table1-2, table1-3, demo, small)"},
         BadCase{R"(, "paper": 3)", "paper: must be an object, got a number"},

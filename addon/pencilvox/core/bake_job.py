@@ -196,8 +196,8 @@ class BakeJob:
             self.cancelled = True
             self.stage = "cancelled"
         except Exception as exc:  # reported by the operator on the main thread
-            self.error = "%s: %s" % (type(exc).__name__, exc) if not isinstance(exc, ValueError) \
-                else str(exc)
+            self.error = drawing_doc.in_panel_words(
+                "%s: %s" % (type(exc).__name__, exc) if not isinstance(exc, ValueError) else str(exc))
             self.stage = "failed"
         finally:
             self.seconds = time.monotonic() - t0

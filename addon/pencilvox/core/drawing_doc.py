@@ -13,6 +13,7 @@ random stream n of the seed, so both give the same voxels.
 """
 import json
 import math
+import re
 from typing import Dict, List, Optional, Sequence
 
 from . import facts
@@ -116,7 +117,8 @@ def paper_dict(preset="table1-1", size=(512, 384), depth=6, voxel_size_mm=0.02,
     _check_sheet("size", sx, "width")
     _check_sheet("size", sy, "height")
     _check_sheet("depth", int(depth))
-    _check_sheet("voxel_size_mm", float(voxel_size_mm))
+    # (the value the document will say: the panel's float32 0.015 is 0.0149999996)
+    _check_sheet("voxel_size_mm", clean(voxel_size_mm))
     paper = {"preset": preset, "size": [sx, sy], "depth": int(depth),
              "voxel_size_mm": clean(voxel_size_mm)}
     for key, values, fields in (("pulp", fibers, FIBER_FIELDS), ("talc", talc, TALC_FIELDS)):
@@ -253,6 +255,28 @@ def plan_bake(baked: Optional[Dict], new: Dict) -> BakePlan:
 # -- imported documents --------------------------------------------------------
 
 PENCIL_DEFAULTS = {"hardness": 0.5, "binder": 0.5, "water_soluble": 0.0}
+
+
+# -- the solver's messages in the sidebar's words -------------------------------
+
+# The solver names what to change as the document and the CLI call it; the
+# add-on's artist changes it in the sidebar or the preferences.
+CLI_MEMORY_HINT = "(raise it with --max-memory)"
+ADDON_MEMORY_HINT = "(raise Memory limit in Preferences > Add-ons > Pencilvox, or make the sheet smaller)"
+PANEL_NAMES = {"paper.voxel_size_mm": "Voxel size (Paper panel, mm)",
+               "paper.size": "Size (Paper panel, voxels)",
+               "paper.depth": "Depth (Paper panel)"}
+
+
+def in_panel_words(message):
+    """A solver message as the add-on says it: the setting to change named as
+    the sidebar (or the add-on's preferences) calls it."""
+    text = str(message).replace(CLI_MEMORY_HINT, ADDON_MEMORY_HINT)
+    for path, name in PANEL_NAMES.items():
+        text = re.sub(r"(?<![\w.])%s(?![\w])" % re.escape(path), name, text)
+    if text.startswith("paper: a ") and ADDON_MEMORY_HINT in text:
+        text = "Paper: a " + text[len("paper: a "):]
+    return text
 
 
 def paper_settings(paper: Dict) -> Dict:

@@ -1,0 +1,41 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The solver's errors as the add-on reports them: the setting to change named
+as the sidebar or the add-on's preferences call it (against the real module)."""
+import re
+
+import pytest
+
+from pencilvox.core import bake_job as bj
+from pencilvox.core import drawing_doc as dd
+
+pv = pytest.importorskip("_pencilvox")
+
+PAPER = dd.paper_dict("small", (96, 64), 5, 0.02)
+PENCILS = {"Red": dd.pencil_dict(color=(0.75, 0.15, 0.17), hardness=0.3)}
+
+
+def _ops(n):
+    return [{"tool": "pencil", "pencil": "Red", "width": 6, "pressure": 0.7,
+             "points": [[4, 6 + 3 * i, 0.9], [90, 8 + 3 * i, 0.4]]} for i in range(n)]
+
+
+def test_errors_name_the_setting_as_the_sidebar_calls_it(tmp_path):
+    """The solver says --max-memory and paper.voxel_size_mm (the CLI's and the
+    document's words); the add-on says its preference and its panel's field."""
+    doc = dd.build_document(PAPER, 3, PENCILS, _ops(1))
+    job = bj.BakeJob(pv, dd.plan_bake(None, doc), str(tmp_path), max_memory_gib=1e-6)
+    job.run()
+    assert job.stage == "failed"
+    assert job.error.startswith("Paper: a 96 x 64 x 5 canvas needs "), job.error
+    assert job.error.endswith("(raise Memory limit in Preferences > Add-ons > Pencilvox, "
+                              "or make the sheet smaller)"), job.error
+    assert "--max-memory" not in job.error
+    # The solver's own words, which the add-on rewrites: a change there shows here.
+    with pytest.raises(ValueError, match=re.escape(dd.CLI_MEMORY_HINT)):
+        pv.draw(dd.dumps(dd.paper_only(doc)), None, 1e-6)
+    bad = dd.build_document(PAPER, 3, PENCILS, [])
+    bad["paper"]["voxel_size_mm"] = 0.01
+    job = bj.BakeJob(pv, dd.plan_bake(None, bad), str(tmp_path))
+    job.run()
+    assert job.error == "Voxel size (Paper panel, mm): must be in [0.015, 10], got 0.01", job.error
+    assert dd.in_panel_words("paper.voxel_size_mm_x: paper.depth.") == "paper.voxel_size_mm_x: Depth (Paper panel)."
