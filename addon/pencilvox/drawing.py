@@ -27,6 +27,7 @@ from .gpencil import legacy
 DRAWING_NAME = "Pencilvox Drawing"
 MATERIAL_PREFIX = "PV "
 ORDER_KEY = "pencilvox_order"
+LINE_VOXEL_KEY = "pencilvox_line_voxel_mm"    # the voxel size (mm) line width 1 was made for
 PENCIL_UID_KEY = "pencilvox_pencil_uid"          # the material's pencil (PencilvoxPencil.uid)
 PENCIL_DEFINITION_KEY = "pencilvox_pencil_definition"   # a removed pencil's document pencil
 SHEET_MATERIAL = "PV Sheet outline"
@@ -268,14 +269,59 @@ def _outline(gpd, scene, ob):
     layer.opacity = 0.6
 
 
+def has_strokes(ob):
+    return any(stroke_counts(ob).values())
+
+
+def _place(ob, scene):
+    """Put the drawing at the sheet's origin, a voxel above the paper (strokes
+    show on top).  Its scale (and v2 pixel factor) make line width 1 one
+    voxel, but only while it holds no strokes: the strokes are on the paper
+    in millimetres, and keep their place and width whatever the voxel size."""
+    s = scene.pencilvox
+    vs = voxel_size_m(scene)
+    if has_strokes(ob):
+        scale = gs.xy_scale(matrix_tuple(ob.matrix_world))
+    else:
+        scale, pixel_factor = gs.drawing_scale(vs)
+        gp.setup_data(ob.data, pixel_factor)
+        ob[LINE_VOXEL_KEY] = float(s.sheet.voxel_size_mm)
+    top = gs.transform(sheet_matrix(scene), (0.0, 0.0, (s.sheet.depth + 1) * vs))
+    # (a mathutils Matrix: a nested tuple would be read column by column)
+    ob.matrix_world = Matrix(gs.matmul(gs.translation(*top), gs.scaling(scale)))
+
+
+def line_width_voxels(scene):
+    """Voxels of line width 1 on the scene's drawing: 1 but after the voxel
+    size changed under strokes (None without a drawing)."""
+    ob = find_drawing(scene)
+    if ob is None:
+        return None
+    made_for = ob.get(LINE_VOXEL_KEY)
+    return float(made_for) / scene.pencilvox.sheet.voxel_size_mm if made_for else 1.0
+
+
+def sheet_changed(scene):
+    """The sheet's size, depth or voxel size changed: the outline follows the
+    sheet; the strokes stay where they are on the paper, in millimetres (a
+    drawing without strokes takes the new voxel size's scale)."""
+    ob = find_drawing(scene)
+    if ob is None:
+        return
+    _place(ob, scene)
+    _outline(ob.data, scene, ob)
+    base = scene.pencilvox.bake.base_document
+    if base and gp.get_layer(ob.data, gs.IMPORTED_LAYER) is not None:
+        draw_imported(scene, ob, json.loads(base))     # in voxels: it follows the sheet
+    ob.data.update_tag()
+
+
 def create_drawing(context):
     """The scene's Grease Pencil drawing, created or brought in line with the sheet."""
     scene = context.scene
     s = scene.pencilvox
     ensure_default_palette(scene)
     ob = find_drawing(scene)
-    vs = voxel_size_m(scene)
-    scale, pixel_factor = gs.drawing_scale(vs)
     if ob is None:
         gpd = gp.new_data(DRAWING_NAME)
         ob = bpy.data.objects.new(DRAWING_NAME, gpd)
@@ -284,12 +330,7 @@ def create_drawing(context):
             ob[legacy.MARK] = True      # nothing to restore (gpencil/legacy.py)
         scene.collection.objects.link(ob)
     gpd = ob.data
-    gp.setup_data(gpd, pixel_factor)
-    # At the sheet's origin, a voxel above the paper: strokes show on top.
-    sm = sheet_matrix(scene)
-    top = gs.transform(sm, (0.0, 0.0, (s.sheet.depth + 1) * vs))
-    # (a mathutils Matrix: a nested tuple would be read column by column)
-    ob.matrix_world = Matrix(gs.matmul(gs.translation(*top), gs.scaling(scale)))
+    _place(ob, scene)
     s.drawing = ob
     _outline(gpd, scene, ob)
     for tool in gs.TOOLS:
@@ -449,8 +490,12 @@ def _operation_material(op, doc):
 
 def show_imported(context, doc):
     """Draw the operations of ``doc`` on the drawing's locked "Imported" layer."""
-    scene = context.scene
     ob = create_drawing(context)
+    return draw_imported(context.scene, ob, doc)
+
+
+def draw_imported(scene, ob, doc):
+    """The operations of ``doc`` on the drawing's locked Imported layer, at the sheet's voxels."""
     layer = _layer(ob.data, gs.IMPORTED_LAYER)
     vs = voxel_size_m(scene)
     inv = gs.inverse(matrix_tuple(gp.layer_matrix(ob, layer)))

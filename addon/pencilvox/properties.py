@@ -17,8 +17,9 @@ from .core import framing, gp_strokes, transfer
 
 PAPER_ITEMS = [(key,) + transfer.PAPER_LABELS[key] for key in transfer.PAPER_PRESETS]
 PRESET_ITEMS = framing.PRESET_LABELS   # data/render_options.json
-SHEET_PRESET_ITEMS = [(name, label, "%s (preset sheet %d x %d)" % (desc, size[0], size[1]))
+SHEET_PRESET_ITEMS = [(name, label, "%s. Sets the sheet to %d x %d voxels" % (desc, size[0], size[1]))
                       for name, label, size, desc in dd.PAPER_PRESETS]
+PRESET_SIZES = {name: tuple(size) for name, _label, size, _desc in dd.PAPER_PRESETS}
 _VOXEL = dd.SHEET_FIELDS["voxel_size_mm"]        # the document's range is the panel's
 PIGMENT_ITEMS = [(n, n.replace("_", " ").title(), "Curtis et al. 1997 Kubelka-Munk coefficients")
                  for n in dd.PIGMENT_NAMES]
@@ -39,6 +40,17 @@ def _active_pencil_changed(self, context):
     drawing.select_active_pencil(context.scene)
 
 
+def _sheet_changed(self, context):
+    from . import drawing
+    drawing.sheet_changed(context.scene)
+
+
+def _sheet_preset_chosen(self, context):
+    # A preset is a texture made for its sheet size: choosing it applies the
+    # size its tooltip gives (the artist can change the size after).
+    self.size_x, self.size_y = PRESET_SIZES[self.preset]
+
+
 def _float_fields(fields, prefix_doc):
     ann = {}
     for key, label, default, lo, hi, desc in fields:
@@ -57,17 +69,19 @@ class PencilvoxTalc(bpy.types.PropertyGroup):
 
 class PencilvoxPaper(bpy.types.PropertyGroup):
     preset: bpy.props.EnumProperty(name="Preset", items=SHEET_PRESET_ITEMS, default=dd.DEFAULT_PRESET,
+                                   update=_sheet_preset_chosen,
                                    description="Paper microstructure (Takagi et al. 1999, Table 1)")
-    size_x: bpy.props.IntProperty(name="Width", min=8, max=32768, default=512, subtype='PIXEL',
-                                  description="Sheet width in voxels")
-    size_y: bpy.props.IntProperty(name="Height", min=8, max=32768, default=384, subtype='PIXEL',
-                                  description="Sheet height in voxels")
-    depth: bpy.props.IntProperty(name="Depth", min=1, max=255, default=6,
+    size_x: bpy.props.IntProperty(name="Width", min=8, max=32768, default=512, update=_sheet_changed,
+                                  description="Sheet width in voxels (times the voxel size: its width in mm)")
+    size_y: bpy.props.IntProperty(name="Height", min=8, max=32768, default=384, update=_sheet_changed,
+                                  description="Sheet height in voxels (times the voxel size: its height in mm)")
+    depth: bpy.props.IntProperty(name="Depth", min=1, max=255, default=6, update=_sheet_changed,
                                  description="Paper layers (voxels)")
     seed: bpy.props.IntProperty(name="Seed", min=0, default=1,
                                 description="Every random choice of the paper and the strokes derives from it")
     voxel_size_mm: bpy.props.FloatProperty(name="Voxel size", min=_VOXEL["min"], max=_VOXEL["max"],
                                            default=_VOXEL["default"], precision=3, step=0.1,
+                                           update=_sheet_changed,
                                            description="Physical voxel size in millimetres "
                                                        "(%g to %g: data/paper_presets.json)"
                                                        % (_VOXEL["min"], _VOXEL["max"]))

@@ -15,14 +15,32 @@ from .core import gp_strokes as gs
 from .gpencil import api as gp
 
 
-def _wrapped(col, text, context):
-    """Labels of a long line, wrapped to the sidebar's width."""
+def _wrapped(col, text, context, icon='NONE'):
+    """Labels of a long line, wrapped to the sidebar's width (the icon on the first)."""
     import textwrap
     scale = context.preferences.system.ui_scale
     width = context.region.width if context.region is not None else 300
-    chars = max(16, int(width / (6.5 * scale)) - 2)
-    for line in textwrap.wrap(text, chars):
-        col.label(text=line)
+    chars = max(16, int((width - (24 if icon != 'NONE' else 0)) / (6.5 * scale)) - 2)
+    for i, line in enumerate(textwrap.wrap(text, chars)):
+        col.label(text=line, icon=icon if i == 0 else 'NONE')
+
+
+# The sidebar's fixed texts, each short enough for its default width (the UI
+# test measures them there; longer messages go through _wrapped).
+TEXT = {
+    "start": ("Set the paper and pencils,", "then draw."),
+    "no_pencil_yet": ("Draw on the Sheet adds", "Red and Blue."),
+    "no_pencil": ("Add a pencil (+)", "to draw with."),
+    "width": (("Brush Radius = full stroke", "width, in voxels") if gp.VERSION == "v2"
+              else ("Stroke width (voxels) is", "twice the point radius")),
+    "paper_color": "Paper color",
+}
+
+
+def _lines(layout, key, icon='INFO'):
+    col = layout.column(align=True)
+    for i, line in enumerate(TEXT[key]):
+        col.label(text=line, icon=icon if i == 0 else 'BLANK1')
 
 
 class _Panel:
@@ -50,7 +68,7 @@ class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
             col = layout.column()
             col.scale_y = 1.4
             col.operator("pencilvox.new_drawing", text="Draw on the Sheet", icon='GREASEPENCIL')
-            layout.label(text="Set the paper and pencils below, then draw.", icon='INFO')
+            _lines(layout, "start")
         else:
             layer = gp.active_layer(ob.data)
             active = gp.layer_name(layer) if layer is not None else ""
@@ -99,14 +117,19 @@ class PENCILVOX_PT_paper(_Panel, bpy.types.Panel):
         sh = context.scene.pencilvox.sheet
         layout.prop(sh, "preset")
         col = layout.column(align=True)
-        col.prop(sh, "size_x", text="Size X")
+        col.prop(sh, "size_x", text="Voxels X")
         col.prop(sh, "size_y", text="Y")
+        layout.prop(sh, "voxel_size_mm", text="Voxel size")
+        row = layout.row()
+        row.alignment = 'RIGHT'
+        row.label(text="%.1f x %.1f mm" % (sh.size_x * sh.voxel_size_mm, sh.size_y * sh.voxel_size_mm))
         layout.prop(sh, "depth")
-        layout.prop(sh, "voxel_size_mm", text="Voxel (mm)")
         layout.prop(sh, "seed")
-        layout.label(text="Sheet: %.1f x %.1f mm" % (sh.size_x * sh.voxel_size_mm,
-                                                      sh.size_y * sh.voxel_size_mm))
-        layout.prop(context.scene.pencilvox, "paper", text="Color")
+        # Full width: the looks' names do not fit the split layout's value column.
+        col = layout.column(align=True)
+        col.use_property_split = False
+        col.label(text=TEXT["paper_color"])
+        col.prop(context.scene.pencilvox, "paper", text="")
 
 
 class PENCILVOX_PT_paper_fibers(_Panel, bpy.types.Panel):
@@ -161,7 +184,9 @@ class PENCILVOX_PT_pencils(_Panel, bpy.types.Panel):
         col.operator("pencilvox.pencil_add", text="", icon='ADD')
         col.operator("pencilvox.pencil_remove", text="", icon='REMOVE')
         if not (0 <= s.active_pencil < len(s.pencils)):
-            layout.label(text="Add a pencil to draw with", icon='INFO')
+            # Draw on the Sheet makes the default palette when there is none.
+            _lines(layout, "no_pencil" if drawing.find_drawing(context.scene) is not None
+                   else "no_pencil_yet")
             return
         p = s.pencils[s.active_pencil]
         col = layout.column()
@@ -187,7 +212,12 @@ class PENCILVOX_PT_tools(_Panel, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         s = context.scene.pencilvox
-        layout.label(text="Stroke width = brush radius (1 = one voxel)", icon='INFO')
+        _lines(layout, "width")
+        lw = drawing.line_width_voxels(context.scene)
+        if lw is not None and abs(lw - 1.0) > 1e-4:
+            # The voxel size changed under strokes: they keep their mm (drawing.sheet_changed).
+            _wrapped(layout.column(align=True), "Line width 1 is now %.3g voxels (the strokes keep "
+                     "their size in mm)" % lw, context, icon='ERROR')
         for title, icon, tool, extra in (
                 ("Pencil", 'GREASEPENCIL', s.pencil_tool, ("attach",)),
                 ("Water", 'MOD_FLUIDSIM', s.water_tool, ("water", "thickness", "speed", "kernel_length")),
