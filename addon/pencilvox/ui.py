@@ -200,7 +200,7 @@ class PENCILVOX_PT_pencils(_Panel, bpy.types.Panel):
             col.prop(p, "color" if p.color_mode == 'COLOR' else "pigment")
         col.prop(p, "hardness", slider=True)
         col.prop(p, "binder", slider=True)
-        col.prop(p, "water_soluble", slider=True)
+        col.prop(p, "water_soluble", text="Solubility", slider=True)   # "Water solubility" is cut
 
 
 class PENCILVOX_PT_tools(_Panel, bpy.types.Panel):

@@ -109,6 +109,33 @@ def redraw():
         area.tag_redraw()
 
 
+def text_width(text, ui_scale):
+    """Pixels of ``text`` in the interface's font (11 points at the UI scale)."""
+    import blf
+    if bpy.app.version >= (4, 0, 0):
+        blf.size(0, 11 * ui_scale)
+    else:
+        blf.size(0, 11, int(72 * ui_scale))
+    return blf.dimensions(0, text)[0]
+
+
+def texts_fit(sidebar, ui_scale, old=("Set the paper and pencils below, then draw.",)):
+    """The sidebar's fixed texts (ui.TEXT) fit its default width: a label's
+    room is the region less the (sub)panel margins and an icon; a dropdown's
+    (the paper color, full width) less its arrow.  The old hint that Blender
+    cut to "Set the pap...w, then draw." must not fit (the measure is right)."""
+    from pencilvox import properties, ui
+    room = sidebar.width - 56 * ui_scale
+    lines = [line for v in ui.TEXT.values() for line in ((v,) if isinstance(v, str) else v)]
+    lines += [label for _key, label, _desc in properties.PAPER_ITEMS]
+    wide = {line: round(text_width(line, ui_scale)) for line in lines
+            if text_width(line, ui_scale) > room}
+    cut = [line for line in old if text_width(line, ui_scale) <= room]
+    check("the sidebar's texts fit its default width", not wide and not cut,
+          "sidebar %d px, room %d px; too wide: %s; old text not detected: %s"
+          % (sidebar.width, room, wide, cut))
+
+
 def steps():
     from pencilvox import bake, preview, ui
     from pencilvox.core import bake_job
@@ -147,6 +174,7 @@ def steps():
     if not check("sidebar shows the Pencilvox tab", opened, "panel drawn %d times" % ui.DRAWN["main"]):
         screenshot("ui_no_tab.png")
         return
+    texts_fit(sidebar, ui_scale)
 
     # -- 2. paper and drawing
     s.sheet.preset = "small"
