@@ -1,13 +1,17 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The solver's errors as the add-on reports them: the setting to change named
 as the sidebar or the add-on's preferences call it (against the real module)."""
+import os
 import re
+import sys
 
 import pytest
 
+from conftest import REPO
 from pencilvox.core import bake_job as bj
 from pencilvox.core import drawing_doc as dd
 
+sys.path.insert(0, os.environ.get("PENCILVOX_MODULE_DIR", os.path.join(REPO, "build", "native", "python")))
 pv = pytest.importorskip("_pencilvox")
 
 PAPER = dd.paper_dict("small", (96, 64), 5, 0.02)
@@ -39,3 +43,17 @@ def test_errors_name_the_setting_as_the_sidebar_calls_it(tmp_path):
     job.run()
     assert job.error == "Voxel size (Paper panel, mm): must be in [0.015, 10], got 0.01", job.error
     assert dd.in_panel_words("paper.voxel_size_mm_x: paper.depth.") == "paper.voxel_size_mm_x: Depth (Paper panel)."
+
+
+def test_reading_the_cached_canvas_keeps_the_memory_limit(tmp_path):
+    doc = dd.build_document(PAPER, 3, PENCILS, _ops(1))
+    job = bj.BakeJob(pv, dd.plan_bake(None, doc), str(tmp_path))
+    job.run()
+    assert job.error is None, job.error
+    bj.forget_canvas()                       # the next bake reads canvas.vdb back
+    more = dd.build_document(PAPER, 3, PENCILS, _ops(2))
+    job = bj.BakeJob(pv, dd.plan_bake(dd.normalized(doc), more), str(tmp_path), max_memory_gib=1e-6)
+    assert job.plan.kind == "continue"
+    job.run()
+    assert job.stage == "failed" and "(raise Memory limit in Preferences > Add-ons > Pencilvox" in job.error, \
+        job.error

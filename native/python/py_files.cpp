@@ -18,10 +18,12 @@ void bind_files(py::module_& m) {
         py::gil_scoped_release release;
         write_pigment_vdb(d, path);
       }, py::arg("canvas"), py::arg("path"), "Writes only the pigment grids (small; rewritten after each stroke).");
-  m.def("read_vdb", [](const std::string& path) {
+  m.def("read_vdb", [](const std::string& path, double max_memory_gib) {
+        const auto limit = static_cast<std::size_t>(max_memory_gib * double(1ull << 30));
         py::gil_scoped_release release;
-        return new Drawing(read_drawing_vdb(path));
-      }, py::arg("path"), py::return_value_policy::take_ownership, "Reads a canvas back, exactly as written.");
+        return new Drawing(read_drawing_vdb(path, limit));
+      }, py::arg("path"), py::arg("max_memory_gib") = 16.0, py::return_value_policy::take_ownership,
+      "Reads a canvas back, exactly as written; refuses one needing more than max_memory_gib.");
   m.def("list_grids", [](const std::string& path) {
         py::list out;
         for (const auto& g : list_grids(path)) {

@@ -170,7 +170,7 @@ class BakeJob:
                 _CANVASES.pop(os.path.abspath(self.canvas_path), None)   # modified in place: not valid until done
                 if d is None:
                     self.stage = "reading"
-                    d = pv.read_vdb(self.canvas_path)
+                    d = pv.read_vdb(self.canvas_path, self.max_memory_gib)
                 self.stage = "strokes"
                 pv.continue_drawing(d, drawing_doc.dumps(plan.document), self.progress)
             else:
