@@ -70,6 +70,7 @@ if bpy is not None:
         bake_job.forget_canvas()
         for scene in bpy.data.scenes:
             try:
+                drawing.ensure_pencil_ids(scene)
                 n = drawing.restore_legacy_strokes(scene)
                 if n:
                     print("Pencilvox: %d Grease Pencil strokes of %s brought from v2 to v3" % (n, scene.name))

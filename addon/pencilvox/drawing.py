@@ -201,6 +201,14 @@ def select_active_pencil(scene, layer=True):
             gp.set_active_layer(ob.data, pencil_layer)
 
 
+def ensure_pencil_ids(scene):
+    """Pencils of a .blend from before pencils had ids get theirs, and their
+    materials (found by name, "PV <name>") are tied to them: opening a file."""
+    for p in scene.pencilvox.pencils:
+        if not p.uid:
+            pencil_material(p)
+
+
 def remove_pencil(scene, index):
     """Remove a palette pencil.  Its material keeps the pencil's definition, so
     the strokes drawn with it still bake as that pencil."""
@@ -310,10 +318,14 @@ def sheet_changed(scene):
         return
     _place(ob, scene)
     _outline(ob.data, scene, ob)
+    _redraw_imported(scene, ob)
+    ob.data.update_tag()
+
+
+def _redraw_imported(scene, ob):
     base = scene.pencilvox.bake.base_document
     if base and gp.get_layer(ob.data, gs.IMPORTED_LAYER) is not None:
         draw_imported(scene, ob, json.loads(base))     # in voxels: it follows the sheet
-    ob.data.update_tag()
 
 
 def create_drawing(context):
@@ -333,6 +345,7 @@ def create_drawing(context):
     _place(ob, scene)
     s.drawing = ob
     _outline(gpd, scene, ob)
+    _redraw_imported(scene, ob)
     for tool in gs.TOOLS:
         name = gs.LAYER_NAMES[tool]
         new = gp.get_layer(gpd, name) is None

@@ -104,3 +104,25 @@ def test_add_rename_remove_sequence_bakes_what_was_drawn(sheet, pv):
     got = _baked_pencils(scene, pv)
     assert got[0] == ("Crimson", red) and got[3] == ("Crimson", red)
     assert "Red" not in {n for n, _d in got}
+
+
+def test_a_file_from_before_pencil_ids_renames_right(sheet, pv, tmp_path):
+    """A .blend saved before pencils had ids: opening it ties each pencil to
+    its material by name, so a rename afterwards keeps the strokes' pencil."""
+    scene = sheet
+    s = scene.pencilvox
+    _draw(scene, 10)                                       # with Red
+    for p in s.pencils:                                    # as an older add-on left them
+        p.uid = ""
+    for mat in bpy.data.materials:
+        mat.pop("pencilvox_pencil_uid", None)
+    path = str(tmp_path / "old.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    scene = bpy.context.scene
+    s = scene.pencilvox
+    assert all(p.uid for p in s.pencils)
+    assert bpy.data.materials["PV Red"]["pencilvox_pencil_uid"] == s.pencils["Red"].uid
+    s.pencils["Red"].name = "Carmine"
+    assert "PV Carmine" in bpy.data.materials and "PV Red" not in bpy.data.materials
+    assert [n for n, _d in _baked_pencils(scene, pv)] == ["Carmine"]

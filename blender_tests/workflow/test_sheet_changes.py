@@ -105,3 +105,30 @@ def test_choosing_a_preset_applies_its_size(addon):
         assert item.description.endswith("Sets the sheet to %d x %d voxels" % tuple(size))
     assert sh.bl_rna.properties["size_x"].subtype == 'NONE'
     assert properties.PRESET_SIZES["table1-1"] == (2048, 1536)
+
+
+def test_the_imported_layer_follows_the_sheet(sheet):
+    """An imported document's operations are in voxels: its layer is redrawn
+    at the sheet's voxels after a voxel size change (Draw on the Sheet too)."""
+    from pencilvox import drawing, drawing_ops
+    from pencilvox.core import gp_strokes as gs
+    from pencilvox.gpencil import api as gp
+    scene = sheet
+    doc, _ = drawing.build_document(scene)
+    doc["operations"] = [{"tool": "pencil", "pencil": "Red", "width": 4, "pressure": 0.5,
+                          "points": [[20, 10, 0.5], [70, 30, 0.5]]}]
+    drawing_ops.apply_document(bpy.context, doc)
+
+    def first_point():
+        ob = drawing.find_drawing(scene)
+        layer = gp.get_layer(ob.data, gs.IMPORTED_LAYER)
+        m = drawing.matrix_tuple(gp.layer_matrix(ob, layer))
+        sh = gs.Sheet(drawing.voxel_size_m(scene), gs.inverse(drawing.sheet_matrix(scene)))
+        (st,) = gp.read_strokes(ob, layer)
+        return sh.to_voxels(gs.transform(m, st.co[0]))
+
+    assert first_point() == pytest.approx((20, 10), abs=1e-3)
+    scene.pencilvox.sheet.voxel_size_mm = 0.05
+    assert first_point() == pytest.approx((20, 10), abs=1e-3)
+    assert bpy.ops.pencilvox.new_drawing() == {'FINISHED'}
+    assert first_point() == pytest.approx((20, 10), abs=1e-3)
