@@ -11,6 +11,7 @@ Grease Pencil material "PV <name>" carrying ``pencilvox_pencil``: a stroke's
 material is its pencil.
 """
 import json
+import uuid
 
 import bpy
 import numpy as np
@@ -26,6 +27,9 @@ from .gpencil import legacy
 DRAWING_NAME = "Pencilvox Drawing"
 MATERIAL_PREFIX = "PV "
 ORDER_KEY = "pencilvox_order"
+LINE_VOXEL_KEY = "pencilvox_line_voxel_mm"    # the voxel size (mm) line width 1 was made for
+PENCIL_UID_KEY = "pencilvox_pencil_uid"          # the material's pencil (PencilvoxPencil.uid)
+PENCIL_DEFINITION_KEY = "pencilvox_pencil_definition"   # a removed pencil's document pencil
 SHEET_MATERIAL = "PV Sheet outline"
 TOOL_MATERIALS = {"water": ("PV Water", (0.25, 0.55, 1.0, 0.6)),
                   "eraser": ("PV Eraser", (1.0, 0.55, 0.8, 0.6))}
@@ -67,25 +71,44 @@ def sheet_matrix(scene):
 
 # -- palette ------------------------------------------------------------------
 
+def new_pencil(scene, name):
+    """A palette pencil named ``name`` (made unique), with an id of its own."""
+    p = scene.pencilvox.pencils.add()
+    p.uid = uuid.uuid4().hex
+    p.name = unique_pencil_name(scene, name, exclude=p)
+    return p
+
+
 def ensure_default_palette(scene):
     s = scene.pencilvox
     if len(s.pencils):
         return
     for name, rgb, hardness, binder, soluble in dd.DEFAULT_PALETTE:
-        p = s.pencils.add()
-        p.name = name
+        p = new_pencil(scene, name)
         p.color = rgb
         p.hardness, p.binder, p.water_soluble = hardness, binder, soluble
 
 
-def unique_pencil_name(scene, base="Pencil"):
-    names = {p.name for p in scene.pencilvox.pencils}
+def unique_pencil_name(scene, base="Pencil", exclude=None):
+    """``base``, or ``base 2``, ``base 3``...: a name no other pencil has."""
+    names = {p.name for p in scene.pencilvox.pencils if exclude is None or p != exclude}
+    base = base.strip() or "Pencil"
     if base not in names:
         return base
     i = 2
     while "%s %d" % (base, i) in names:
         i += 1
     return "%s %d" % (base, i)
+
+
+def pencil_renamed(pencil, scene):
+    """The palette's name update: the name stays unique and non-empty, and the
+    pencil's material (and so the strokes drawn with it) follows the new name."""
+    name = unique_pencil_name(scene, pencil.name, exclude=pencil)
+    if name != pencil.name:
+        pencil.name = name          # runs this update again, with the unique name
+        return
+    sync_palette_materials(scene)
 
 
 def _gp_material(name, rgba, pencil=None):
@@ -100,10 +123,39 @@ def _gp_material(name, rgba, pencil=None):
     return mat
 
 
+def _material_of_uid(uid):
+    for mat in bpy.data.materials:
+        if mat.get(PENCIL_UID_KEY) == uid:
+            return mat
+    return None
+
+
 def pencil_material(pencil):
+    """The pencil's Grease Pencil material "PV <name>", found by the pencil's
+    id (so a renamed pencil keeps its material and its strokes): created,
+    renamed, recolored as the palette says."""
+    if not pencil.uid:
+        pencil.uid = uuid.uuid4().hex
+    name = MATERIAL_PREFIX + pencil.name
+    mat = _material_of_uid(pencil.uid)
+    if mat is None:
+        old = bpy.data.materials.get(name)
+        # A material of this name from before pencils had ids, made for this
+        # pencil: adopted.  Else a new one (Blender suffixes a taken name).
+        if old is not None and old.is_grease_pencil and PENCIL_UID_KEY not in old \
+                and old.get("pencilvox_pencil", pencil.name) == pencil.name:
+            mat = old
+        else:
+            mat = bpy.data.materials.new(name)
+            bpy.data.materials.create_gpencil_data(mat)
+        mat[PENCIL_UID_KEY] = pencil.uid
+    if mat.name != name and not mat.name.startswith(name + "."):
+        mat.name = name
     rgb = pencil.display_srgb()
-    return _gp_material(MATERIAL_PREFIX + pencil.name,
-                        tuple(_srgb_to_linear(c) for c in rgb) + (1.0,), pencil.name)
+    mat.grease_pencil.color = tuple(_srgb_to_linear(c) for c in rgb) + (1.0,)
+    mat.grease_pencil.show_fill = False
+    mat["pencilvox_pencil"] = pencil.name
+    return mat
 
 
 def _slot_index(ob, mat):
@@ -120,39 +172,85 @@ def select_tool_material(ob, tool):
 
 
 def sync_palette_materials(scene):
-    """Give every palette pencil its material on the drawing (color follows the palette)."""
+    """Give every palette pencil its material on the drawing (name and color
+    follow the palette), and keep the active pencil's the one drawn with."""
     ob = find_drawing(scene)
     for p in scene.pencilvox.pencils:
         mat = pencil_material(p)
         if ob is not None:
             _slot_index(ob, mat)
+    select_active_pencil(scene, layer=False)
 
 
-def select_active_pencil(scene):
+def select_active_pencil(scene, layer=True):
+    """The active pencil's material becomes the drawing's active one (what new
+    strokes are drawn with); with ``layer``, the Pencil layer the active one."""
     s = scene.pencilvox
     ob = find_drawing(scene)
     if ob is None or not (0 <= s.active_pencil < len(s.pencils)):
         return
     mat = pencil_material(s.pencils[s.active_pencil])
+    if not layer:
+        active = gp.active_layer(ob.data)
+        if active is not None and gp.layer_name(active) != gs.LAYER_NAMES["pencil"]:
+            return      # drawing with water or the eraser: their material stays
     ob.active_material_index = _slot_index(ob, mat)
-    layer = gp.get_layer(ob.data, gs.LAYER_NAMES["pencil"])
-    if layer is not None:
-        gp.set_active_layer(ob.data, layer)
+    if layer:
+        pencil_layer = gp.get_layer(ob.data, gs.LAYER_NAMES["pencil"])
+        if pencil_layer is not None:
+            gp.set_active_layer(ob.data, pencil_layer)
 
 
-def pencil_of_material(mat, palette):
-    """(pencil name, document pencil or None when it is a palette pencil)."""
+def ensure_pencil_ids(scene):
+    """Pencils of a .blend from before pencils had ids get theirs, and their
+    materials (found by name, "PV <name>") are tied to them: opening a file."""
+    for p in scene.pencilvox.pencils:
+        if not p.uid:
+            pencil_material(p)
+
+
+def remove_pencil(scene, index):
+    """Remove a palette pencil.  Its material keeps the pencil's definition, so
+    the strokes drawn with it still bake as that pencil."""
+    s = scene.pencilvox
+    p = s.pencils[index]
+    mat = pencil_material(p)
+    mat[PENCIL_DEFINITION_KEY] = json.dumps(p.to_dict(), sort_keys=True)
+    s.pencils.remove(index)
+    s.active_pencil = max(0, min(s.active_pencil, len(s.pencils) - 1))
+    select_active_pencil(scene, layer=False)
+
+
+def pencil_of_material(mat, palette, uids=None):
+    """(pencil name, document pencil or None when it is a palette pencil).
+
+    ``palette``: the palette's pencil names; ``uids``: {pencil id: name}.  A
+    material is its pencil's by id first (the pencil may have been renamed),
+    then by name (materials from before pencils had ids)."""
     if mat is None:
         return None, None
+    uids = uids or {}
+    uid = mat.get(PENCIL_UID_KEY)
     name = mat.get("pencilvox_pencil") or mat.name
-    if name in palette:
-        return name, None
-    if mat.name.startswith(MATERIAL_PREFIX) and mat.name[len(MATERIAL_PREFIX):] in palette:
-        return mat.name[len(MATERIAL_PREFIX):], None
+    if uid is not None:
+        if uid in uids:
+            return uids[uid], None
+        # The pencil was removed: baked as it was (else as its color), under
+        # a name the palette has not taken meanwhile.
+        if name in palette:
+            name = mat.name if mat.name not in palette else "%s (removed)" % mat.name
+        if PENCIL_DEFINITION_KEY in mat:
+            return name, json.loads(mat[PENCIL_DEFINITION_KEY])
+    else:
+        if name in palette:
+            return name, None
+        if mat.name.startswith(MATERIAL_PREFIX) and mat.name[len(MATERIAL_PREFIX):] in palette:
+            return mat.name[len(MATERIAL_PREFIX):], None
+        name = mat.name
     # A material the palette does not know: a pencil of its color, default lead.
     col = mat.grease_pencil.color if mat.grease_pencil else (0.0, 0.0, 0.0, 1.0)
     srgb = [_linear_to_srgb(c) for c in col[:3]]
-    return mat.name, dd.pencil_dict(color=srgb)
+    return name, dd.pencil_dict(color=srgb)
 
 
 def _linear_to_srgb(c):
@@ -179,14 +277,63 @@ def _outline(gpd, scene, ob):
     layer.opacity = 0.6
 
 
+def has_strokes(ob):
+    return any(stroke_counts(ob).values())
+
+
+def _place(ob, scene):
+    """Put the drawing at the sheet's origin, a voxel above the paper (strokes
+    show on top).  Its scale (and v2 pixel factor) make line width 1 one
+    voxel, but only while it holds no strokes: the strokes are on the paper
+    in millimetres, and keep their place and width whatever the voxel size."""
+    s = scene.pencilvox
+    vs = voxel_size_m(scene)
+    if has_strokes(ob):
+        scale = gs.xy_scale(matrix_tuple(ob.matrix_world))
+    else:
+        scale, pixel_factor = gs.drawing_scale(vs)
+        gp.setup_data(ob.data, pixel_factor)
+        ob[LINE_VOXEL_KEY] = float(s.sheet.voxel_size_mm)
+    top = gs.transform(sheet_matrix(scene), (0.0, 0.0, (s.sheet.depth + 1) * vs))
+    # (a mathutils Matrix: a nested tuple would be read column by column)
+    ob.matrix_world = Matrix(gs.matmul(gs.translation(*top), gs.scaling(scale)))
+
+
+def line_width_voxels(scene):
+    """Voxels of line width 1 on the scene's drawing: 1 but after the voxel
+    size changed under strokes (None without a drawing)."""
+    ob = find_drawing(scene)
+    if ob is None:
+        return None
+    made_for = ob.get(LINE_VOXEL_KEY)
+    return float(made_for) / scene.pencilvox.sheet.voxel_size_mm if made_for else 1.0
+
+
+def sheet_changed(scene):
+    """The sheet's size, depth or voxel size changed: the outline follows the
+    sheet; the strokes stay where they are on the paper, in millimetres (a
+    drawing without strokes takes the new voxel size's scale)."""
+    ob = find_drawing(scene)
+    if ob is None:
+        return
+    _place(ob, scene)
+    _outline(ob.data, scene, ob)
+    _redraw_imported(scene, ob)
+    ob.data.update_tag()
+
+
+def _redraw_imported(scene, ob):
+    base = scene.pencilvox.bake.base_document
+    if base and gp.get_layer(ob.data, gs.IMPORTED_LAYER) is not None:
+        draw_imported(scene, ob, json.loads(base))     # in voxels: it follows the sheet
+
+
 def create_drawing(context):
     """The scene's Grease Pencil drawing, created or brought in line with the sheet."""
     scene = context.scene
     s = scene.pencilvox
     ensure_default_palette(scene)
     ob = find_drawing(scene)
-    vs = voxel_size_m(scene)
-    scale, pixel_factor = gs.drawing_scale(vs)
     if ob is None:
         gpd = gp.new_data(DRAWING_NAME)
         ob = bpy.data.objects.new(DRAWING_NAME, gpd)
@@ -198,14 +345,10 @@ def create_drawing(context):
     from . import scene_setup
     scene_setup.drawing_layout(scene, ob, context.view_layer)
     gpd = ob.data
-    gp.setup_data(gpd, pixel_factor)
-    # At the sheet's origin, a voxel above the paper: strokes show on top.
-    sm = sheet_matrix(scene)
-    top = gs.transform(sm, (0.0, 0.0, (s.sheet.depth + 1) * vs))
-    # (a mathutils Matrix: a nested tuple would be read column by column)
-    ob.matrix_world = Matrix(gs.matmul(gs.translation(*top), gs.scaling(scale)))
+    _place(ob, scene)
     s.drawing = ob
     _outline(gpd, scene, ob)
+    _redraw_imported(scene, ob)
     for tool in gs.TOOLS:
         name = gs.LAYER_NAMES[tool]
         new = gp.get_layer(gpd, name) is None
@@ -245,7 +388,7 @@ def _colour_pencil(name, rgb_linear):
     return name, dd.pencil_dict(color=srgb)
 
 
-def stroke_pencils(mat, raw, palette):
+def stroke_pencils(mat, raw, palette, uids=None):
     """What a stroke of material ``mat`` bakes: (line pencil, its document
     pencil or None for a palette pencil, is the line shown, fill pencil or
     None, its document pencil).  A palette material is its pencil; any other
@@ -257,7 +400,7 @@ def stroke_pencils(mat, raw, palette):
             [_linear_to_srgb(c) for c in rgb]), rgb)
         return name, definition, True, None, None
     gpm = mat.grease_pencil
-    name, definition = pencil_of_material(mat, palette)
+    name, definition = pencil_of_material(mat, palette, uids)
     show_line = bool(gpm.show_stroke) if gpm is not None else True
     fill, fill_def = None, None
     if definition is not None and gpm is not None:
@@ -294,10 +437,11 @@ def sync_layer_tools(scene, ob=None):
             entries.add().name = name
 
 
-def read_strokes(ob, palette, scene=None, skipped=None):
+def read_strokes(ob, palette, scene=None, skipped=None, uids=None):
     """({tool: [StrokeIn]} of the layers named Pencil, Water and Eraser,
     [StrokeIn] of every other layer in layer order, {pencil name: document
-    pencil} of foreign materials).  Each layer's tool follows gs.layer_tool
+    pencil} of foreign materials).  ``uids``: {pencil id: name} of the
+    palette.  Each layer's tool follows gs.layer_tool
     (the panel's per-layer setting wins); ``skipped`` counts strokes of
     ignored layers by reason."""
     layers, others, foreign = {t: [] for t in gs.TOOLS}, [], {}
@@ -317,7 +461,7 @@ def read_strokes(ob, palette, scene=None, skipped=None):
             if tool == "pencil":
                 mat = ob.material_slots[st.material_index].material \
                     if 0 <= st.material_index < len(ob.material_slots) else None
-                pencil, definition, line, fill, fill_def = stroke_pencils(mat, st, palette)
+                pencil, definition, line, fill, fill_def = stroke_pencils(mat, st, palette, uids)
                 if definition is not None:
                     foreign[pencil] = definition
                 if fill_def is not None:
@@ -381,7 +525,8 @@ def document_operations(scene, skipped=None):
         return list(base), {}, {}
     palette = {p.name for p in s.pencils}
     skipped = {} if skipped is None else skipped
-    layers, others, foreign = read_strokes(ob, palette, scene, skipped)
+    uids = {p.uid: p.name for p in s.pencils if p.uid}
+    layers, others, foreign = read_strokes(ob, palette, scene, skipped, uids)
     log, _counts = update_order_log(ob)
     ledger = json.loads(s.bake.ledger) if s.bake.ledger else {}
     sheet = gs.Sheet(voxel_size_m(scene), gs.inverse(sheet_matrix(scene)))
@@ -409,7 +554,8 @@ def stroke_summary(scene):
     if hit is not None and hit[0] == key:
         return hit[1]
     skipped = {}
-    layers, others, _foreign = read_strokes(ob, {p.name for p in s.pencils}, scene, skipped)
+    uids = {p.uid: p.name for p in s.pencils if p.uid}
+    layers, others, _foreign = read_strokes(ob, {p.name for p in s.pencils}, scene, skipped, uids)
     total = 0
     for st in list(others) + [x for t in gs.TOOLS for x in layers[t]]:
         if not st.co:
@@ -471,8 +617,12 @@ def _operation_material(op, doc):
 
 def show_imported(context, doc):
     """Draw the operations of ``doc`` on the drawing's locked "Imported" layer."""
-    scene = context.scene
     ob = create_drawing(context)
+    return draw_imported(context.scene, ob, doc)
+
+
+def draw_imported(scene, ob, doc):
+    """The operations of ``doc`` on the drawing's locked Imported layer, at the sheet's voxels."""
     layer = _layer(ob.data, gs.IMPORTED_LAYER)
     vs = voxel_size_m(scene)
     inv = gs.inverse(matrix_tuple(gp.layer_matrix(ob, layer)))

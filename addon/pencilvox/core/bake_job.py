@@ -180,7 +180,7 @@ class BakeJob:
                 _CANVASES.pop(os.path.abspath(self.canvas_path), None)   # modified in place: not valid until done
                 if d is None:
                     self.stage = "reading"
-                    d = pv.read_vdb(self.canvas_path)
+                    d = pv.read_vdb(self.canvas_path, self.max_memory_gib)
                 self.stage = "strokes"
                 pv.continue_drawing(d, drawing_doc.dumps(plan.document), self.progress)
             else:
@@ -206,8 +206,8 @@ class BakeJob:
             self.cancelled = True
             self.stage = "cancelled"
         except Exception as exc:  # reported by the operator on the main thread
-            self.error = "%s: %s" % (type(exc).__name__, exc) if not isinstance(exc, ValueError) \
-                else str(exc)
+            self.error = drawing_doc.in_panel_words(
+                "%s: %s" % (type(exc).__name__, exc) if not isinstance(exc, ValueError) else str(exc))
             self.stage = "failed"
         finally:
             self.seconds = time.monotonic() - t0
