@@ -266,7 +266,8 @@ def small_inputs(tmp_path_factory):
 def workspace(tmp):
     ws = tmp / "ws"
     ws.mkdir()
-    for name in ("addon", "blender_tests", "native", "scripts", ".venvs", "CMakeLists.txt", "CMakePresets.json", "pyproject.toml",
+    for name in ("addon", "blender_tests", "data", "native", "scripts", ".venvs", "CMakeLists.txt", "CMakePresets.json",
+                 "pyproject.toml",
                  "LICENSE", "tests"):
         if (ROOT / name).exists():
             (ws / name).symlink_to(ROOT / name)
