@@ -89,6 +89,17 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
       add_test(NAME blender_ui COMMAND sh -c "echo 'xvfb-run is missing (apt-get install xvfb xauth): blender_ui skipped'; exit 77")
     endif()
     set_tests_properties(blender_ui PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+    # An artist's first hour in the real UI (blender_tests/ui/first_hour.py):
+    # Blender's own startup file (Cube, Camera, Light) with a temporary HOME,
+    # the add-on installed from the zip through Preferences, mouse strokes, an
+    # SVG joined into the drawing, bake, preview, save, reopen, render; it
+    # checks counts and images (screenshots and renders in first_hour/).  The
+    # launcher skips (77) without xvfb-run.
+    add_test(NAME blender_first_hour
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/blender_tests/ui/first_hour.py
+              --blender ${PENCILVOX_BLENDER} --zip ${PROJECT_BINARY_DIR}/pencilvox-addon.zip
+              --out ${PROJECT_BINARY_DIR}/first_hour --timeout 420)
+    set_tests_properties(blender_first_hour PROPERTIES TIMEOUT 480 SKIP_RETURN_CODE 77)
   else()
     message(WARNING "blender not found: blender_tests are not registered (run scripts/setup-debian.sh)")
   endif()
