@@ -18,6 +18,10 @@ SVG_COLORS = {"blue": (0x26 / 255, 0x57 / 255, 0x87 / 255), "orange": (0xe8 / 25
 SVG_ORIGIN = (350, 200)      # where its lower left corner is put (sheet voxels)
 SVG_WIDTH = 140              # voxels
 RENAMED = "Ultramarine"      # the palette's Blue pencil, renamed after drawing with it
+# The SVG's shapes come in as thin outlines (and fills, which the pencil does
+# not draw): the artist thickens its layer (Adjustments > Stroke Thickness) by
+# this many voxels so that the outlines are pencil lines.
+SVG_THICKEN = 8
 
 
 def _wave(x0, x1, y, amp, n=16):

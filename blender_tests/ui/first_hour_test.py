@@ -477,6 +477,8 @@ def step_import_svg():
                         pt.co = inv @ w
         ob.data.update_tag()
         log("joined SVG: %d of %d strokes moved back where they were placed" % (moved, len(joined)))
+    for name in STATE["svg_layers"]:     # Adjustments > Stroke Thickness (v2: pixels, one voxel each)
+        ob.data.layers[name].line_change = plan.SVG_THICKEN
     svg_strokes = [st for name in STATE["svg_layers"] for st in gp_strokes_voxels(ob, ob.data.layers[name])]
     svg_pts = [p for st in svg_strokes for p in st]
     # Which joined strokes are the SVG's blue and orange shapes (its white one

@@ -209,6 +209,11 @@ def _import_svg(scene, check, state):
                         _set_co(pt, inv @ w)
                 i += 1
         ob.data.update_tag()
+    for l in new_layers:    # Adjustments > Stroke Thickness (v2: pixels, one voxel each; v3: a radius)
+        if GPV3:
+            l.radius_offset = plan.SVG_THICKEN / 2.0 * vs / ob.matrix_world.to_scale()[0]
+        else:
+            l.line_change = plan.SVG_THICKEN
     svg_strokes = [st for l in new_layers for st in _stroke_voxels(scene, ob, l)]
     state["svg_shapes"] = plan.svg_shapes(svg_strokes, state["svg_colors"])
     xs = [p[0] for st in svg_strokes for p in st]
