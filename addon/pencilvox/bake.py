@@ -19,6 +19,7 @@ import bpy
 
 from . import drawing, native, preview, volumes
 from .core import bake_job, drawing_doc as dd
+from .core import gp_strokes as gs
 from .core import canvas_info as ci
 
 _RUNNING = {"job": None}   # one bake at a time
@@ -100,6 +101,10 @@ def adopt_unsaved_caches(blend, context=None):
             shutil.rmtree(new)
         os.makedirs(os.path.dirname(new), exist_ok=True)
         shutil.move(old, new)
+        try:   # the unsaved file's folder (pencilvox-unsaved-<pid>), once its last scene moved out
+            os.rmdir(os.path.dirname(old))
+        except OSError:
+            pass
         bake_job.move_canvas(bake_job.canvas_paths(old)[0], bake_job.canvas_paths(new)[0])
         s.bake.cache_dir = volumes.relative_to(new, blend)
         view_layer = scene.view_layers[0] if scene.view_layers else None
@@ -177,9 +182,13 @@ def finish(context, job, ledger):
     if ledger is not None:
         s.bake.ledger = json.dumps(ledger, separators=(",", ":"))
     s.bake.baked_operations = job.plan.total_operations
+    s.bake.baked_strokes = gs.ledger_stroke_count(json.loads(s.bake.ledger)) if s.bake.ledger else 0
     if job.preview is not None:
         preview.update_sheet(context, preview.set_preview_image(job.preview))
-    how = "all %d strokes" % job.plan.total_operations if job.plan.kind == "full" \
+    # Strokes as the panel counts them; operations too where hatched fills
+    # make them differ.
+    ops = "" if s.bake.baked_strokes == job.plan.total_operations else " (%d operations)" % job.plan.total_operations
+    how = "all %d strokes%s" % (s.bake.baked_strokes, ops) if job.plan.kind == "full" \
         else "%d new stroke%s" % (job.plan.new_operations, "" if job.plan.new_operations == 1 else "s")
     s.bake.status = "Baked %s in %.1f s (%s)" % (how, job.seconds, job.plan.reason)
     return 'INFO', s.bake.status

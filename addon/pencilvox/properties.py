@@ -251,7 +251,10 @@ class PencilvoxBakeState(bpy.types.PropertyGroup):
         description="Operations of an imported document, drawn before the Grease Pencil strokes")
     ledger: bpy.props.StringProperty(name="Stroke ledger", default="",
                                      description="Operations the strokes were baked with (JSON)")
-    baked_operations: bpy.props.IntProperty(name="Baked strokes", default=0)
+    baked_operations: bpy.props.IntProperty(name="Baked operations", default=0)
+    # Strokes of the drawing that the canvas holds (a hatched fill is one
+    # stroke of many operations): what the panel counts against its strokes.
+    baked_strokes: bpy.props.IntProperty(name="Baked strokes", default=0)
     stroke_count: bpy.props.IntProperty(name="Strokes", default=0, options={'SKIP_SAVE'})
 
 

@@ -85,7 +85,7 @@ class PENCILVOX_PT_main(_Panel, bpy.types.Panel):
                              depress=active == gs.LAYER_NAMES[tool]).tool = tool
             total, skipped = drawing.stroke_summary(scene)
             row = layout.row()
-            row.label(text="%d strokes, %d baked" % (total, s.bake.baked_operations), icon='STROKE')
+            row.label(text="%d strokes, %d baked" % (total, s.bake.baked_strokes), icon='STROKE')
             row.operator("pencilvox.clear_strokes", text="", icon='TRASH')
             for line in skip_lines(skipped):     # never a stroke dropped silently
                 layout.label(text=line, icon='ERROR')

@@ -218,16 +218,21 @@ def render_checks(check, px, px_without, to_px, sheet_size, drawn, svg_shapes):
           % (100 * float(np.mean(diff > 0.02)), float(diff.max())) if same else "sizes differ")
 
 
-def document_checks(check, doc, baked_operations, palette, drawn, n_svg, panel_total, svg_colors_seen=()):
+def document_checks(check, doc, baked_strokes, palette, drawn, n_svg, panel_total, svg_colors_seen=()):
     """The baked document: every stroke drawn and imported, the tap, the
-    eraser, the renamed pencil, the SVG's colours."""
+    eraser, the renamed pencil, the SVG's colours.  ``panel_total`` and
+    ``baked_strokes`` count strokes as the panel does (drawing.stroke_summary,
+    bake.baked_strokes): a hatched fill is one stroke of many operations."""
     n_mouse = len(drawn)
     ops = doc.get("operations", [])
     check("the panel counts every stroke drawn and imported", panel_total == n_mouse + n_svg,
           "panel says %d strokes; drawn %d + imported %d" % (panel_total, n_mouse, n_svg))
+    hatching = [op for op in ops if " fill" in str(op.get("pencil", ""))]
     check("the baked document holds every stroke drawn and imported (none dropped)",
-          len(ops) == n_mouse + n_svg and baked_operations == len(ops),
-          "%d operations, %d baked; drawn %d + imported %d" % (len(ops), baked_operations, n_mouse, n_svg))
+          baked_strokes == n_mouse + n_svg and len(ops) - len(hatching) <= n_mouse + n_svg
+          and len(ops) > len(hatching) >= (1 if n_svg else 0),
+          "%d strokes baked (%d operations, %d of them hatching fills); drawn %d + imported %d"
+          % (baked_strokes, len(ops), len(hatching), n_mouse, n_svg))
     tools = [op.get("tool") for op in ops]
     check("the eraser stroke is baked as an eraser", tools.count("eraser") == 1, tools)
     tap = drawn["red tap"][1][0]

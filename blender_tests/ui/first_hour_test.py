@@ -502,7 +502,7 @@ def step_import_svg():
 def step_bake():
     s = bpy.context.scene.pencilvox
     ob = drawing_ob()
-    panel_total = sum(pv_addon().drawing.stroke_counts(ob).values())
+    panel_total = pv_addon().drawing.stroke_summary(bpy.context.scene)[0]   # the panel's "N strokes"
     with override():
         r = bpy.ops.pencilvox.bake('INVOKE_DEFAULT')
     check("Bake starts (modal, in the background)", r == {'RUNNING_MODAL'}, r)
@@ -515,7 +515,7 @@ def step_bake():
           "%s (%.1f s)" % (s.bake.status, STATE["bake_seconds"]))
     doc = json.loads(s.bake.baked_document) if s.bake.baked_document else {"operations": []}
     STATE["doc"] = doc
-    plan.document_checks(check, doc, s.bake.baked_operations, [p.name for p in s.pencils], STATE["drawn"],
+    plan.document_checks(check, doc, s.bake.baked_strokes, [p.name for p in s.pencils], STATE["drawn"],
                          STATE.get("svg_strokes", 0), panel_total,
                          [plan.hex_of(c) for c in STATE.get("svg_stroke_colors", [])])
     redraw()

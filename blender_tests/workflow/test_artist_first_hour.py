@@ -252,11 +252,11 @@ def test_first_hour(startup_file, addon, pv, tmp_path, request):
     _import_svg(scene, check, state)
 
     ob = drawing.find_drawing(scene)
-    panel_total = sum(drawing.stroke_counts(ob).values())
+    panel_total = drawing.stroke_summary(scene)[0]   # the panel's "N strokes"
     r = bpy.ops.pencilvox.bake()
     check("the bake finishes", r == {'FINISHED'} and s.bake.status.startswith("Baked"), s.bake.status)
     doc = json.loads(s.bake.baked_document) if s.bake.baked_document else {"operations": []}
-    plan.document_checks(check, doc, s.bake.baked_operations, [p.name for p in s.pencils], state["drawn"],
+    plan.document_checks(check, doc, s.bake.baked_strokes, [p.name for p in s.pencils], state["drawn"],
                          state["svg_strokes"], panel_total, [plan.hex_of(c) for c in state["svg_colors"]])
 
     r = bpy.ops.pencilvox.preview()

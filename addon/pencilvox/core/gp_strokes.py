@@ -435,6 +435,13 @@ def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=N
     return ops, new_ledger, sigs
 
 
+def ledger_stroke_count(ledger: Dict[str, Dict]) -> int:
+    """How many strokes a ledger holds: a stroke is one entry, or two when its
+    fill is hatched (signature and signature + "#fill"), however many
+    operations its hatching made."""
+    return len({key.split("#", 1)[0] for key in ledger})
+
+
 def count_skip(counts, reason, n=1, what="stroke"):
     counts[(what, reason)] = counts.get((what, reason), 0) + n
 
