@@ -180,6 +180,33 @@ def test_hatch_lines_are_clipped_to_the_polygon():
     assert gs.hatch_polygon([(0, 0), (5, 5)], 1.0) == []          # a line has no inside
 
 
+def test_later_fills_cover_earlier_ones():
+    """An SVG paints its shapes in order, the later over the earlier: a fill's
+    hatching leaves out what a later fill covers (the Blender logo's blue eye
+    stays blue, not blue over orange)."""
+    square = [(0, 0), (10, 0), (10, 10), (0, 10)]
+    eye = [(4, -1), (6, -1), (6, 11), (4, 11)]
+    for (x0, y0), (x1, y1) in gs.hatch_polygon(square, 2.0, 0.0, occluders=[eye]):
+        assert x1 <= 4.0 + 1e-9 or x0 >= 6.0 - 1e-9          # nothing inside the eye
+    assert len(gs.hatch_polygon(square, 2.0, 0.0, occluders=[eye])) == 10   # each line cut in two
+    sheet = gs.Sheet(VS)
+    body = _stroke("pencil", [(10, 10), (30, 10), (30, 30), (10, 30)], [1.0] * 4)
+    body.fill_pencil, body.line = "Body fill", False
+    pupil = _stroke("pencil", [(18, 0), (22, 0), (22, 40), (18, 40)], [1.0] * 4)
+    pupil.fill_pencil, pupil.line = "Eye fill", False
+    tools = {"pencil": {"hatch_spacing": 2.0, "hatch_angle_deg": 0.0}}
+    ops, ledger, _ = gs.convert_drawing({}, sheet, tools, others=[body, pupil])
+    for op in ops:
+        if op["pencil"] == "Body fill":
+            xs = sorted(p[0] for p in op["points"])
+            assert xs[1] <= 18.0 + 1e-6 or xs[0] >= 22.0 - 1e-6, op
+    assert {op["pencil"] for op in ops} == {"Body fill", "Eye fill"}
+    assert gs.ledger_stroke_count(ledger) == 2
+    # the later fill does not change when an earlier one is drawn under it
+    alone, _, _ = gs.convert_drawing({}, sheet, tools, others=[pupil])
+    assert [op for op in ops if op["pencil"] == "Eye fill"] == alone
+
+
 def test_fills_are_hatched_or_counted_and_hidden_lines_not_drawn():
     sheet = gs.Sheet(VS)
     box = [(10, 10), (30, 10), (30, 20), (10, 20), (10, 10)]

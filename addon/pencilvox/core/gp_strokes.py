@@ -285,19 +285,57 @@ def layer_tool(name: str, setting: str = "AUTO"):
     return TOOL_OF_LAYER.get(name, "pencil"), None
 
 
-def hatch_polygon(points, spacing, angle_deg=45.0):
-    """Parallel hatch lines clipped to a closed polygon (even-odd rule):
-    [((x0, y0), (x1, y1))], lines ``spacing`` apart at ``angle_deg`` against
-    +x, the first half a spacing inside the polygon's extent."""
+def _crossings(uw, w):
+    """Where the line at w (hatch frame) enters and leaves the polygon ``uw``:
+    [(u_in, u_out)] sorted (even-odd rule; an edge's lower vertex counts once)."""
+    xs = []
+    for i in range(len(uw)):
+        (u0, v0), (u1, v1) = uw[i], uw[(i + 1) % len(uw)]
+        if (v0 <= w) != (v1 <= w):
+            xs.append(u0 + (w - v0) * (u1 - u0) / (v1 - v0))
+    xs.sort()
+    return [(xs[j], xs[j + 1]) for j in range(0, len(xs) - 1, 2)]
+
+
+def _subtract(spans, holes):
+    """The parts of the intervals ``spans`` outside every interval of ``holes``."""
+    for h0, h1 in holes:
+        out = []
+        for a, b in spans:
+            if h1 <= a or h0 >= b:
+                out.append((a, b))
+                continue
+            if h0 > a:
+                out.append((a, h0))
+            if h1 < b:
+                out.append((h1, b))
+        spans = out
+    return spans
+
+
+def _polygon(points):
     pts = [(float(p[0]), float(p[1])) for p in points]
     if len(pts) >= 2 and pts[0] == pts[-1]:
         pts = pts[:-1]
+    return pts
+
+
+def hatch_polygon(points, spacing, angle_deg=45.0, occluders=()):
+    """Parallel hatch lines clipped to a closed polygon (even-odd rule):
+    [((x0, y0), (x1, y1))], lines ``spacing`` apart at ``angle_deg`` against
+    +x, the first half a spacing inside the polygon's extent.  ``occluders``:
+    polygons whose insides the lines leave out (fills painted above this one:
+    an SVG's later shapes cover its earlier ones)."""
+    pts = _polygon(points)
     if len(pts) < 3 or not spacing > 0.0:
         return []
     a = math.radians(angle_deg)
     c, s = math.cos(a), math.sin(a)
-    # u along the hatch, w across it
-    uw = [(x * c + y * s, -x * s + y * c) for x, y in pts]
+
+    def frame(poly):   # u along the hatch, w across it
+        return [(x * c + y * s, -x * s + y * c) for x, y in poly]
+    uw = frame(pts)
+    covers = [frame(q) for q in map(_polygon, occluders) if len(q) >= 3]
     w0, w1 = min(q[1] for q in uw), max(q[1] for q in uw)
     n = int(math.floor((w1 - w0) / spacing + 0.5))
     if n > 100000:
@@ -309,22 +347,21 @@ def hatch_polygon(points, spacing, angle_deg=45.0):
         if w >= w1:
             break
         k += 1
-        xs = []
-        for i in range(len(uw)):
-            (u0, v0), (u1, v1) = uw[i], uw[(i + 1) % len(uw)]
-            if (v0 <= w) != (v1 <= w):    # the edge crosses the line (half-open: vertices once)
-                xs.append(u0 + (w - v0) * (u1 - u0) / (v1 - v0))
-        xs.sort()
-        for j in range(0, len(xs) - 1, 2):
-            ua, ub = xs[j], xs[j + 1]
+        spans = _crossings(uw, w)
+        for cover in covers:
+            spans = _subtract(spans, _crossings(cover, w))
+        for ua, ub in spans:
             if ub - ua <= 1e-9:
                 continue
             lines.append(((ua * c - w * s, ua * s + w * c), (ub * c - w * s, ub * s + w * c)))
     return lines
 
 
-def hatch_operations(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None) -> List[Dict]:
-    """The pencil strokes hatching a stroke's fill (none without a fill pencil)."""
+def hatch_operations(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None,
+                     covers: Sequence[Sequence] = ()) -> List[Dict]:
+    """The pencil strokes hatching a stroke's fill (none without a fill pencil),
+    where none of the polygons ``covers`` (fills drawn later, in sheet
+    voxels) covers it."""
     if not stroke.fill_pencil:
         return []
     settings = dict(TOOL_DEFAULTS["pencil"])
@@ -334,7 +371,7 @@ def hatch_operations(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = Non
     pressure = _r(settings["pressure"], PRESSURE_DIGITS)
     ops = []
     for (x0, y0), (x1, y1) in hatch_polygon([q[:2] for q in sheet_points(stroke, sheet)], spacing,
-                                            float(settings["hatch_angle_deg"])):
+                                            float(settings["hatch_angle_deg"]), covers):
         ops.append({"tool": "pencil", "pencil": stroke.fill_pencil, "width": width, "pressure": pressure,
                     "attach": _r(settings["attach"], PRESSURE_DIGITS),
                     "points": [[_r(x0, COORD_DIGITS), _r(y0, COORD_DIGITS)],
@@ -404,8 +441,12 @@ def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=N
     counts = {t: len(layers.get(t, ())) for t in TOOLS}
     ops, new_ledger, sigs = [], {}, []
     strokes = list(others) + [layers[tool][i] for tool, i in drawing_order(log, counts)]
-    for stroke in strokes:
-        sig = stroke_signature(stroke, sheet)
+    sigs_all = [stroke_signature(st, sheet) for st in strokes]
+    fill_index = [n for n, st in enumerate(strokes) if st.fill_pencil and fills == "HATCH"]
+    polygons = {n: [q[:2] for q in sheet_points(strokes[n], sheet)] for n in fill_index}
+    boxes = {n: _box(polygons[n]) for n in fill_index}
+    for n, stroke in enumerate(strokes):
+        sig = sigs_all[n]
         baked = False
         if stroke.line:
             op = ledger.get(sig)
@@ -417,10 +458,17 @@ def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=N
                 sigs.append(sig)
                 baked = True
         if stroke.fill_pencil and fills == "HATCH":
-            hatch = ledger.get(sig + "#fill")
+            # Fills drawn later cover this one (as an SVG's later shapes do):
+            # its hatching depends on those that overlap it, so its key names them.
+            above = [m for m in fill_index[fill_index.index(n) + 1:] if _overlap(boxes[n], boxes[m])]
+            key = sig + "#fill"
+            if above:
+                key += "@" + hashlib.sha1("".join(sigs_all[m] for m in above).encode()).hexdigest()[:16]
+            hatch = ledger.get(key)
             if hatch is None:
-                hatch = {"tool": "hatch", "operations": hatch_operations(stroke, sheet, tools)}
-            new_ledger[sig + "#fill"] = hatch
+                hatch = {"tool": "hatch", "operations": hatch_operations(stroke, sheet, tools,
+                                                                         [polygons[m] for m in above])}
+            new_ledger[key] = hatch
             ops.extend(hatch["operations"])
             baked = baked or bool(hatch["operations"])
             if not hatch["operations"] and skipped is not None and stroke.co:
@@ -433,6 +481,17 @@ def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=N
         elif not baked and skipped is not None and not stroke.line and not stroke.fill_pencil:
             count_skip(skipped, "its material shows neither line nor fill")
     return ops, new_ledger, sigs
+
+
+def _box(points):
+    if not points:
+        return (0.0, 0.0, -1.0, -1.0)
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    return (min(xs), min(ys), max(xs), max(ys))
+
+
+def _overlap(a, b):
+    return a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]
 
 
 def ledger_stroke_count(ledger: Dict[str, Dict]) -> int:
