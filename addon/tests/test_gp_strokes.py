@@ -202,6 +202,21 @@ def test_later_fills_cover_earlier_ones():
             assert xs[1] <= 18.0 + 1e-6 or xs[0] >= 22.0 - 1e-6, op
     assert {op["pencil"] for op in ops} == {"Body fill", "Eye fill"}
     assert gs.ledger_stroke_count(ledger) == 2
+    # An SVG path with a hole imports as two strokes of one material: one
+    # region (nonzero winding), so the hole, wound the other way, stays open.
+    outer = _stroke("pencil", [(10, 10), (30, 10), (30, 30), (10, 30)], [1.0] * 4)
+    hole = _stroke("pencil", [(15, 15), (15, 25), (25, 25), (25, 15)], [1.0] * 4)      # clockwise
+    for st in (outer, hole):
+        st.fill_pencil, st.line = "Ring fill", False
+    ring, ledger, _ = gs.convert_drawing({}, sheet, tools, others=[outer, hole])
+    assert ring and gs.ledger_stroke_count(ledger) == 2
+    for op in ring:
+        (x0, y0), (x1, y1) = op["points"]
+        if 15 < y0 < 25:
+            assert sorted([x0, x1])[1] <= 15 + 1e-6 or sorted([x0, x1])[0] >= 25 - 1e-6, op
+    # wound the same way it adds to the region instead (overlapping blobs of one colour)
+    assert len(gs.hatch_region([[(0, 0), (10, 0), (10, 10), (0, 10)], [(2, 2), (8, 2), (8, 8), (2, 8)]],
+                               2.0, 0.0)) == 5
     # the later fill does not change when an earlier one is drawn under it
     alone, _, _ = gs.convert_drawing({}, sheet, tools, others=[pupil])
     assert [op for op in ops if op["pencil"] == "Eye fill"] == alone

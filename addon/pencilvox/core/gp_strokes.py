@@ -33,8 +33,10 @@ with its reason (``skip_reasons``): nothing is dropped silently.
 
 Fills.  A stroke whose material shows a fill is, on ``fills`` = "HATCH",
 hatched: parallel pencil strokes ``hatch_spacing`` voxels apart at
-``hatch_angle_deg``, clipped to the stroke's polygon (even-odd), in the
-fill's colour (``hatch_polygon``); on "LEAVE_OUT" the fill is counted as
+``hatch_angle_deg``, clipped to the stroke's polygon (nonzero winding, as
+SVG fills; consecutive strokes of one fill pencil are one region, so an
+imported shape's hole stays open), leaving out what later fills cover, in
+the fill's colour (``hatch_region``); on "LEAVE_OUT" the fill is counted as
 left out.  A material that hides its line (fill only) bakes no outline.
 
 Drawing order.  Strokes of one layer are in the order they were drawn.  The
@@ -285,16 +287,26 @@ def layer_tool(name: str, setting: str = "AUTO"):
     return TOOL_OF_LAYER.get(name, "pencil"), None
 
 
-def _crossings(uw, w):
-    """Where the line at w (hatch frame) enters and leaves the polygon ``uw``:
-    [(u_in, u_out)] sorted (even-odd rule; an edge's lower vertex counts once)."""
+def _crossings(rings, w):
+    """Where the line at w (hatch frame) is inside the region ``rings``:
+    [(u_in, u_out)] sorted, by the nonzero winding rule (SVG's default: a
+    ring wound against the others is a hole; an edge's lower vertex counts
+    once)."""
     xs = []
-    for i in range(len(uw)):
-        (u0, v0), (u1, v1) = uw[i], uw[(i + 1) % len(uw)]
-        if (v0 <= w) != (v1 <= w):
-            xs.append(u0 + (w - v0) * (u1 - u0) / (v1 - v0))
+    for uw in rings:
+        for i in range(len(uw)):
+            (u0, v0), (u1, v1) = uw[i], uw[(i + 1) % len(uw)]
+            if (v0 <= w) != (v1 <= w):
+                xs.append((u0 + (w - v0) * (u1 - u0) / (v1 - v0), 1 if v1 > v0 else -1))
     xs.sort()
-    return [(xs[j], xs[j + 1]) for j in range(0, len(xs) - 1, 2)]
+    spans, winding, start = [], 0, 0.0
+    for u, d in xs:
+        if winding == 0:
+            start = u
+        winding += d
+        if winding == 0 and u > start:
+            spans.append((start, u))
+    return spans
 
 
 def _subtract(spans, holes):
@@ -313,30 +325,32 @@ def _subtract(spans, holes):
     return spans
 
 
-def _polygon(points):
+def _ring(points):
     pts = [(float(p[0]), float(p[1])) for p in points]
     if len(pts) >= 2 and pts[0] == pts[-1]:
         pts = pts[:-1]
     return pts
 
 
-def hatch_polygon(points, spacing, angle_deg=45.0, occluders=()):
-    """Parallel hatch lines clipped to a closed polygon (even-odd rule):
-    [((x0, y0), (x1, y1))], lines ``spacing`` apart at ``angle_deg`` against
-    +x, the first half a spacing inside the polygon's extent.  ``occluders``:
-    polygons whose insides the lines leave out (fills painted above this one:
-    an SVG's later shapes cover its earlier ones)."""
-    pts = _polygon(points)
-    if len(pts) < 3 or not spacing > 0.0:
+def hatch_region(rings, spacing, angle_deg=45.0, covers=()):
+    """Parallel hatch lines clipped to a region: [((x0, y0), (x1, y1))],
+    lines ``spacing`` apart at ``angle_deg`` against +x, the first half a
+    spacing inside the region's extent.  ``rings``: the region's closed
+    polygons (nonzero winding: the subpaths of one SVG path, its holes
+    wound the other way).  ``covers``: regions (lists of rings) whose insides
+    the lines leave out: fills painted above this one, as an SVG's later
+    shapes cover its earlier ones."""
+    rings = [r for r in map(_ring, rings) if len(r) >= 3]
+    if not rings or not spacing > 0.0:
         return []
     a = math.radians(angle_deg)
     c, s = math.cos(a), math.sin(a)
 
     def frame(poly):   # u along the hatch, w across it
         return [(x * c + y * s, -x * s + y * c) for x, y in poly]
-    uw = frame(pts)
-    covers = [frame(q) for q in map(_polygon, occluders) if len(q) >= 3]
-    w0, w1 = min(q[1] for q in uw), max(q[1] for q in uw)
+    uw = [frame(r) for r in rings]
+    above = [[frame(r) for r in map(_ring, region) if len(r) >= 3] for region in covers]
+    w0, w1 = min(q[1] for r in uw for q in r), max(q[1] for r in uw for q in r)
     n = int(math.floor((w1 - w0) / spacing + 0.5))
     if n > 100000:
         raise ValueError("a fill hatched %g voxels apart needs %d lines: too many" % (spacing, n))
@@ -348,8 +362,8 @@ def hatch_polygon(points, spacing, angle_deg=45.0, occluders=()):
             break
         k += 1
         spans = _crossings(uw, w)
-        for cover in covers:
-            spans = _subtract(spans, _crossings(cover, w))
+        for region in above:
+            spans = _subtract(spans, _crossings(region, w))
         for ua, ub in spans:
             if ub - ua <= 1e-9:
                 continue
@@ -357,26 +371,46 @@ def hatch_polygon(points, spacing, angle_deg=45.0, occluders=()):
     return lines
 
 
-def hatch_operations(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None,
+def hatch_polygon(points, spacing, angle_deg=45.0, occluders=()):
+    """hatch_region of one polygon; ``occluders``: polygons that cover it."""
+    return hatch_region([points], spacing, angle_deg, [[o] for o in occluders])
+
+
+def hatch_operations(group: Sequence[StrokeIn], sheet: Sheet, tools: Optional[Dict] = None,
                      covers: Sequence[Sequence] = ()) -> List[Dict]:
-    """The pencil strokes hatching a stroke's fill (none without a fill pencil),
-    where none of the polygons ``covers`` (fills drawn later, in sheet
-    voxels) covers it."""
-    if not stroke.fill_pencil:
+    """The pencil strokes hatching the fill of ``group`` (consecutive strokes
+    of one fill pencil, one region: fill_groups), where none of the regions
+    ``covers`` (fills drawn later, rings in sheet voxels) covers it."""
+    if not group or not group[0].fill_pencil:
         return []
     settings = dict(TOOL_DEFAULTS["pencil"])
     settings.update((tools or {}).get("pencil", {}))
     spacing = float(settings["hatch_spacing"])
     width = _r(min(MAX_WIDTH, max(MIN_WIDTH, spacing)), COORD_DIGITS)
     pressure = _r(settings["pressure"], PRESSURE_DIGITS)
+    rings = [[q[:2] for q in sheet_points(st, sheet)] for st in group]
     ops = []
-    for (x0, y0), (x1, y1) in hatch_polygon([q[:2] for q in sheet_points(stroke, sheet)], spacing,
-                                            float(settings["hatch_angle_deg"]), covers):
-        ops.append({"tool": "pencil", "pencil": stroke.fill_pencil, "width": width, "pressure": pressure,
+    for (x0, y0), (x1, y1) in hatch_region(rings, spacing, float(settings["hatch_angle_deg"]), covers):
+        ops.append({"tool": "pencil", "pencil": group[0].fill_pencil, "width": width, "pressure": pressure,
                     "attach": _r(settings["attach"], PRESSURE_DIGITS),
                     "points": [[_r(x0, COORD_DIGITS), _r(y0, COORD_DIGITS)],
                                [_r(x1, COORD_DIGITS), _r(y1, COORD_DIGITS)]]})
     return ops
+
+
+def fill_groups(strokes: Sequence[StrokeIn]) -> List[List[int]]:
+    """Indices of the filled strokes in runs: consecutive strokes filled with
+    the same pencil are one region, as the subpaths of one SVG path are (an
+    imported shape with a hole is two strokes of one material)."""
+    groups: List[List[int]] = []
+    for n, st in enumerate(strokes):
+        if not st.fill_pencil:
+            continue
+        if groups and groups[-1][-1] == n - 1 and strokes[n - 1].fill_pencil == st.fill_pencil:
+            groups[-1].append(n)
+        else:
+            groups.append([n])
+    return groups
 
 
 def stroke_signature(stroke: StrokeIn, sheet: Sheet) -> str:
@@ -442,9 +476,10 @@ def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=N
     ops, new_ledger, sigs = [], {}, []
     strokes = list(others) + [layers[tool][i] for tool, i in drawing_order(log, counts)]
     sigs_all = [stroke_signature(st, sheet) for st in strokes]
-    fill_index = [n for n, st in enumerate(strokes) if st.fill_pencil and fills == "HATCH"]
-    polygons = {n: [q[:2] for q in sheet_points(strokes[n], sheet)] for n in fill_index}
-    boxes = {n: _box(polygons[n]) for n in fill_index}
+    groups = fill_groups(strokes) if fills == "HATCH" else []
+    group_of = {n: g for g, members in enumerate(groups) for n in members}
+    boxes = [_box([q[:2] for m in members for q in sheet_points(strokes[m], sheet)]) for members in groups]
+    group_baked = {}
     for n, stroke in enumerate(strokes):
         sig = sigs_all[n]
         baked = False
@@ -458,21 +493,29 @@ def convert_drawing(layers: Dict[str, Sequence[StrokeIn]], sheet: Sheet, tools=N
                 sigs.append(sig)
                 baked = True
         if stroke.fill_pencil and fills == "HATCH":
-            # Fills drawn later cover this one (as an SVG's later shapes do):
-            # its hatching depends on those that overlap it, so its key names them.
-            above = [m for m in fill_index[fill_index.index(n) + 1:] if _overlap(boxes[n], boxes[m])]
-            key = sig + "#fill"
-            if above:
-                key += "@" + hashlib.sha1("".join(sigs_all[m] for m in above).encode()).hexdigest()[:16]
-            hatch = ledger.get(key)
-            if hatch is None:
-                hatch = {"tool": "hatch", "operations": hatch_operations(stroke, sheet, tools,
-                                                                         [polygons[m] for m in above])}
-            new_ledger[key] = hatch
-            ops.extend(hatch["operations"])
-            baked = baked or bool(hatch["operations"])
-            if not hatch["operations"] and skipped is not None and stroke.co:
-                count_skip(skipped, "smaller than its hatching's spacing", what="fill")
+            g = group_of[n]
+            members = groups[g]
+            if n == members[0]:
+                # Fills drawn later cover this one where they overlap it: its
+                # hatching depends on them and on its other rings, so its key
+                # names them all.
+                covers = [h for h in range(g + 1, len(groups)) if _overlap(boxes[g], boxes[h])]
+                parts = [sigs_all[m] for m in members[1:]] + [sigs_all[m] for h in covers for m in groups[h]]
+                key = sig + "#fill" + ("@" + hashlib.sha1("".join(parts).encode()).hexdigest()[:16] if parts else "")
+                hatch = ledger.get(key)
+                if hatch is None:
+                    regions = [[[q[:2] for q in sheet_points(strokes[m], sheet)] for m in groups[h]] for h in covers]
+                    hatch = {"tool": "hatch", "operations": hatch_operations([strokes[m] for m in members], sheet,
+                                                                             tools, regions)}
+                new_ledger[key] = hatch
+                ops.extend(hatch["operations"])
+                group_baked[g] = bool(hatch["operations"])
+                if not hatch["operations"] and skipped is not None and stroke.co:
+                    count_skip(skipped, "smaller than its hatching's spacing, or covered by later fills",
+                               what="fill")
+            else:   # hatched with the region's first stroke
+                new_ledger[sig + "#fill"] = {"tool": "hatch", "operations": [], "region": sigs_all[members[0]]}
+            baked = baked or group_baked.get(g, False) or n != members[0]
         elif stroke.fill_pencil and skipped is not None:
             count_skip(skipped, "Fills is set to Leave out", what="fill")
             baked = True   # (counted: not twice as an empty stroke)
