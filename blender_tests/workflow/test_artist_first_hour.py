@@ -283,7 +283,10 @@ def test_first_hour(startup_file, addon, pv, tmp_path, request):
     scene = bpy.context.scene
     s = scene.pencilvox
     img = bpy.data.images.get(preview.PREVIEW_IMAGE)
-    mean = float(_image_pixels(img)[..., :3].mean()) if img is not None and img.has_data else None
+    # A packed image loads when it is first read (4.5 and 5.0 load lazily:
+    # has_data is False until then), as the viewport reads it to draw the sheet.
+    mean = float(_image_pixels(img)[..., :3].mean()) \
+        if img is not None and (img.has_data or img.packed_file is not None) else None
     check("the reopened file has the baked preview at once (saved with it)",
           mean is not None and abs(mean - state.get("preview_mean", -1)) < 0.01,
           "mean %s, before %s" % (mean, state.get("preview_mean")))
