@@ -33,6 +33,7 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import first_hour_plan as plan  # noqa: E402
+import ui_steps  # noqa: E402
 from first_hour_plan import STROKES, SVG, SVG_COLORS  # noqa: E402
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -136,25 +137,7 @@ def screenshot(name, win=None):
     return path
 
 
-def load_pixels(path):
-    """(h, w, 4) float array of an image file, row 0 at the bottom (window coordinates)."""
-    import numpy as np
-    img = bpy.data.images.load(path, check_existing=False)
-    try:
-        w, h = img.size
-        px = np.empty(w * h * 4, np.float32)
-        img.pixels.foreach_get(px)
-        return px.reshape(h, w, 4)
-    finally:
-        bpy.data.images.remove(img)
-
-
-def image_pixels(img):
-    import numpy as np
-    w, h = img.size
-    px = np.empty(w * h * 4, np.float32)
-    img.pixels.foreach_get(px)
-    return px.reshape(h, w, 4)
+load_pixels, image_pixels = ui_steps.load_pixels, ui_steps.image_pixels
 
 
 # -- the add-on's view of the scene (the installed copy) ----------------------------
@@ -741,22 +724,7 @@ def steps():
 def main():
     gen = steps()
 
-    def tick():
-        if time.monotonic() - T0 > ARGS.timeout:
-            check("finished in time", False, "%.0f s" % ARGS.timeout)
-            finish()
-        try:
-            delay = next(gen)
-        except StopIteration:
-            finish()
-            return None
-        except Exception:
-            check("no exception", False, traceback.format_exc())
-            finish()
-            return None
-        return delay
-
-    bpy.app.timers.register(tick, first_interval=2.0, persistent=True)
+    ui_steps.run_steps(gen, check, finish, ARGS.timeout, T0)
 
 
 main()

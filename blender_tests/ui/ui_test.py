@@ -18,9 +18,11 @@ import json
 import os
 import sys
 import time
-import traceback
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ui_steps  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
@@ -412,22 +414,7 @@ def main():
     pencilvox.set_native(_pencilvox)
     gen = steps()
 
-    def tick():
-        if time.monotonic() - T0 > ARGS.timeout:
-            check("finished in time", False, "%.0f s" % ARGS.timeout)
-            finish()
-        try:
-            delay = next(gen)
-        except StopIteration:
-            finish()
-            return None
-        except Exception:
-            check("no exception", False, traceback.format_exc())
-            finish()
-            return None
-        return delay
-
-    bpy.app.timers.register(tick, first_interval=2.0, persistent=True)   # across the reopen
+    ui_steps.run_steps(gen, check, finish, ARGS.timeout, T0)
 
 
 main()

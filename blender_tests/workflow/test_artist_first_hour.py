@@ -19,13 +19,13 @@ import sys
 import tempfile
 
 import bpy
-import numpy as np
 import pytest
 
 from conftest import GPV3, REPO, add_stroke
 
 sys.path.insert(0, os.path.join(REPO, "blender_tests", "ui"))
 import first_hour_plan as plan  # noqa: E402
+import ui_steps  # noqa: E402
 
 # 3.4: wm.gpencil_import_svg (Grease Pencil v2); 4.3 and later: wm.grease_pencil_import_svg.
 SVG_IMPORT = "grease_pencil_import_svg" if "grease_pencil_import_svg" in dir(bpy.ops.wm) \
@@ -112,22 +112,7 @@ def _stroke_voxels(scene, ob, layer):
     return [[_voxels(scene, m @ _co(p)) for p in st.points] for st in _strokes(layer)]
 
 
-def _pixels(path):
-    img = bpy.data.images.load(path, check_existing=False)
-    try:
-        w, h = img.size
-        px = np.empty(w * h * 4, np.float32)
-        img.pixels.foreach_get(px)
-        return px.reshape(h, w, 4)
-    finally:
-        bpy.data.images.remove(img)
-
-
-def _image_pixels(img):
-    w, h = img.size
-    px = np.empty(w * h * 4, np.float32)
-    img.pixels.foreach_get(px)
-    return px.reshape(h, w, 4)
+_pixels, _image_pixels = ui_steps.load_pixels, ui_steps.image_pixels
 
 
 # -- the steps -----------------------------------------------------------------------

@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""What the real-UI tests (ui_test.py, first_hour_test.py) and the
+background first-hour test share: running a test's steps from a timer, and
+reading images into numpy arrays (row 0 at the bottom, as Blender keeps
+them)."""
+import time
+import traceback
+
+import bpy
+import numpy as np
+
+
+def image_pixels(img):
+    """(h, w, 4) float array of a Blender image."""
+    w, h = img.size
+    px = np.empty(w * h * 4, np.float32)
+    img.pixels.foreach_get(px)
+    return px.reshape(h, w, 4)
+
+
+def load_pixels(path):
+    """(h, w, 4) float array of an image file, read through Blender."""
+    img = bpy.data.images.load(path, check_existing=False)
+    try:
+        return image_pixels(img)
+    finally:
+        bpy.data.images.remove(img)
+
+
+def run_steps(steps, check, finish, timeout, start):
+    """Runs the generator ``steps`` from a timer (each value it yields is the
+    delay before the next step) so that Blender's window keeps drawing and
+    handling the simulated events in between; a step that raises, or running
+    past ``timeout`` seconds from ``start``, is a failed check, then ``finish``."""
+    def tick():
+        if time.monotonic() - start > timeout:
+            check("finished in time", False, "%.0f s" % timeout)
+            finish()
+        try:
+            delay = next(steps)
+        except StopIteration:
+            finish()
+            return None
+        except Exception:
+            check("no exception", False, traceback.format_exc())
+            finish()
+            return None
+        return delay
+
+    bpy.app.timers.register(tick, first_interval=2.0, persistent=True)   # across a reopen
