@@ -137,7 +137,7 @@ DOCUMENTS = [
     ("eraser centre far off", doc(operations=[{"tool": "eraser", "center": [5e6, 5], "axes": [4, 3]}]),
      "operations[0].center[0]: must be in [-1000000, 1000000]"),
     ("second operation bad", doc(operations=[{"tool": "pencil", "pencil": "red", "points": [[1, 1], [5, 5]]},
-                                             {"tool": "pencil", "pencil": "red", "points": [[1, 1]]}]),
+                                             {"tool": "pencil", "pencil": "red", "points": [[1]]}]),
      "operations[1].points"),
 ]
 
