@@ -547,9 +547,13 @@ def stroke_summary(scene):
     if ob is None:
         return 0, {}
     s = scene.pencilvox
+    # Grease Pencil objects beside the drawing (an SVG imported but not yet
+    # joined): their strokes are not baked, and the panel says so.
+    apart = [(o.name, sum(gp.stroke_count(l) for l in o.data.layers)) for o in scene.objects
+             if o.type == gp.OBJECT_TYPE and o is not ob and not o.get("pencilvox_drawing")]
     key = (ob.name, tuple((gp.layer_name(l), gp.stroke_count(l)) for l in ob.data.layers),
            tuple((e.name, e.tool) for e in s.layer_tools), s.pencil_tool.fills, s.pencil_tool.hatch_spacing,
-           len(ob.material_slots))
+           len(ob.material_slots), tuple(apart))
     hit = _SUMMARY.get(scene.name)
     if hit is not None and hit[0] == key:
         return hit[1]
@@ -566,6 +570,10 @@ def stroke_summary(scene):
             total += 1
             if st.fill_pencil and s.pencil_tool.fills != "HATCH":
                 gs.count_skip(skipped, "Fills is set to Leave out", what="fill")
+    for name, n in apart:
+        if n:
+            gs.count_skip(skipped, "on '%s', not in the drawing: select it, then the drawing, and join (Ctrl+J)"
+                          % name, n)
     _SUMMARY[scene.name] = (key, (total, skipped))
     return total, skipped
 

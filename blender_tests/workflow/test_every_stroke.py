@@ -13,6 +13,7 @@ from conftest import GPV3, add_stroke, red_material
 # An SVG shipped by a Debian package (postgresql-common): graphviz boxes
 # filled in colour with black outlines, and arrows.
 SVG = "/usr/share/doc/postgresql-common/dependencies.svg"
+LOGO = "/usr/share/icons/hicolor/scalable/apps/blender.svg"   # blender-data: wherever Debian's Blender is
 
 
 def _doc(scene):
@@ -80,20 +81,23 @@ def test_a_tap_bakes_a_dot(sheet, pv):
     assert column.sum() == pytest.approx(column[22:78, 22:38].sum())   # nothing but the two dots
 
 
-def _import_svg(scene):
-    """Blender's own SVG import, laid flat on the sheet and joined into the drawing."""
+def _import_svg(scene, join=True, path=SVG):
+    """Blender's own SVG import, laid flat on the sheet and joined into the
+    drawing (``join``=False: the imported object as it comes)."""
     from pencilvox import drawing
-    d, f = os.path.split(SVG)
+    d, f = os.path.split(path)
     if GPV3:
         if not hasattr(bpy.ops.wm, "grease_pencil_import_svg"):
             pytest.skip("Blender %s has no Grease Pencil SVG import" % bpy.app.version_string)
-        result = bpy.ops.wm.grease_pencil_import_svg(filepath=SVG, directory=d + "/", files=[{"name": f}])
+        result = bpy.ops.wm.grease_pencil_import_svg(filepath=path, directory=d + "/", files=[{"name": f}])
     else:
-        result = bpy.ops.wm.gpencil_import_svg(filepath=SVG, directory=d + "/", files=[{"name": f}])
+        result = bpy.ops.wm.gpencil_import_svg(filepath=path, directory=d + "/", files=[{"name": f}])
     assert result == {'FINISHED'}
     svg = bpy.context.view_layer.objects.active
     ob = drawing.find_drawing(scene)
     assert svg is not None and svg != ob and svg.type == ob.type
+    if not join:
+        return svg
     # The import stands in the X-Z plane: lay it on the sheet, scaled into it.
     from mathutils import Matrix, Vector
     from pencilvox.gpencil import api as gp
@@ -132,6 +136,25 @@ def _import_svg(scene):
     assert bpy.ops.object.join() == {'FINISHED'}
     bpy.context.view_layer.update()
     return svg
+
+
+@pytest.mark.skipif(not os.path.exists(LOGO), reason="%s (blender-data) is not installed" % LOGO)
+def test_a_drawing_not_joined_is_counted_not_dropped(sheet):
+    """An SVG imported beside the drawing is not baked until it is joined
+    into it; the panel says how many strokes wait there, and where."""
+    from pencilvox import drawing
+    from pencilvox.gpencil import api as gp
+    scene = bpy.context.scene
+    before, skipped = drawing.stroke_summary(scene)
+    assert not skipped
+    svg = _import_svg(scene, join=False, path=LOGO)
+    n = sum(gp.stroke_count(layer) for layer in svg.data.layers)
+    total, skipped = drawing.stroke_summary(scene)
+    assert n > 0 and total == before
+    assert [(k, v) for k, v in skipped.items() if svg.name in k[1] and "join" in k[1]] and \
+        sum(v for k, v in skipped.items() if svg.name in k[1]) == n, skipped
+    bpy.data.objects.remove(svg)
+    assert drawing.stroke_summary(scene)[1] == {}
 
 
 @pytest.mark.skipif(not os.path.exists(SVG), reason="%s (postgresql-common) is not installed" % SVG)
