@@ -83,6 +83,8 @@ SKIP = {
     'xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup -noaudio --enable-event-simulate '
     "--python blender_tests/ui/ui_test.py -- --module-dir build/native/python --out /tmp/pencilvox-ui":
         "the real UI: the ctest blender_ui runs exactly this (2 minutes)",
+    "python3 blender_tests/ui/first_hour.py --zip build/pencilvox-addon.zip --out build/first_hour":
+        "the real UI: the ctest blender_first_hour runs exactly this (about a minute)",
     "blender --command extension install-file -r user_default -e build/pencilvox-extension.zip":
         "needs a Blender 4.2+ binary (Debian's is 3.4; the bpy modules have none) and installs into the user's own "
         "profile; blender_tests/test_install_extension.py installs the zip the same way into a temporary one",
