@@ -498,6 +498,7 @@ def update_order_log(ob):
 def on_depsgraph_update(scene, depsgraph=None):
     """Keeps each drawing's order log: which layer got each new stroke."""
     try:
+        _APART[scene.name] = objects_apart(scene)   # (cheap: added and removed objects alike)
         for upd in (depsgraph.updates if depsgraph is not None else ()):
             idb = upd.id
             if gp.is_data(idb) or (isinstance(idb, bpy.types.Object)
@@ -512,6 +513,18 @@ def on_depsgraph_update(scene, depsgraph=None):
                 sync_layer_tools(scene, ob)     # a joined drawing's layers appear in the panel
     except ReferenceError:
         pass
+
+
+# scene name -> ((object name, strokes), ...) of the Grease Pencil objects
+# that are not the drawing, as the depsgraph handler last counted them.
+_APART = {}
+
+
+def objects_apart(scene):
+    """(name, stroke count) of each Grease Pencil object of the scene that is
+    not its drawing: strokes the bake will not see until they are joined."""
+    return tuple((o.name, sum(gp.stroke_count(l) for l in o.data.layers)) for o in scene.objects
+                 if o.type == gp.OBJECT_TYPE and not o.get("pencilvox_drawing") and o.data is not None)
 
 
 def document_operations(scene, skipped=None):
@@ -548,9 +561,10 @@ def stroke_summary(scene):
         return 0, {}
     s = scene.pencilvox
     # Grease Pencil objects beside the drawing (an SVG imported but not yet
-    # joined): their strokes are not baked, and the panel says so.
-    apart = [(o.name, sum(gp.stroke_count(l) for l in o.data.layers)) for o in scene.objects
-             if o.type == gp.OBJECT_TYPE and o is not ob and not o.get("pencilvox_drawing")]
+    # joined): their strokes are not baked, and the panel says so. Counted by
+    # the depsgraph handler, not here: this runs while the panel draws, and
+    # reading an object that Join has just merged away crashed Blender 3.4.
+    apart = _APART.get(scene.name, ())
     key = (ob.name, tuple((gp.layer_name(l), gp.stroke_count(l)) for l in ob.data.layers),
            tuple((e.name, e.tool) for e in s.layer_tools), s.pencil_tool.fills, s.pencil_tool.hatch_spacing,
            len(ob.material_slots), tuple(apart))

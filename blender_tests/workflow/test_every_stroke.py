@@ -148,12 +148,14 @@ def test_a_drawing_not_joined_is_counted_not_dropped(sheet):
     before, skipped = drawing.stroke_summary(scene)
     assert not skipped
     svg = _import_svg(scene, join=False, path=LOGO)
+    bpy.context.view_layer.update()   # the depsgraph handler counts the objects apart
     n = sum(gp.stroke_count(layer) for layer in svg.data.layers)
     total, skipped = drawing.stroke_summary(scene)
     assert n > 0 and total == before
     assert [(k, v) for k, v in skipped.items() if svg.name in k[1] and "join" in k[1]] and \
         sum(v for k, v in skipped.items() if svg.name in k[1]) == n, skipped
     bpy.data.objects.remove(svg)
+    bpy.context.view_layer.update()
     assert drawing.stroke_summary(scene)[1] == {}
 
 
