@@ -91,8 +91,7 @@ def finish():
 
 # -- the window, its areas, events and screenshots ------------------------------------
 
-def window():
-    return bpy.context.window_manager.windows[0]
+window, region, simulate, redraw = ui_steps.window, ui_steps.region, ui_steps.simulate, ui_steps.redraw
 
 
 def areas(kind, win=None):
@@ -106,25 +105,11 @@ def view3d():
     return max(found, key=lambda a: a.width * a.height)
 
 
-def region(area, kind):
-    return next(r for r in area.regions if r.type == kind)
-
-
 def override(area=None, win=None):
     win = win or window()
     area = area or view3d()
     return bpy.context.temp_override(window=win, screen=win.screen, area=area,
                                      region=region(area, 'WINDOW'))
-
-
-def simulate(kind, value='NOTHING', x=0, y=0, **mods):
-    return window().event_simulate(type=kind, value=value, x=int(x), y=int(y), **mods)
-
-
-def redraw():
-    for win in bpy.context.window_manager.windows:
-        for area in win.screen.areas:
-            area.tag_redraw()
 
 
 def screenshot(name, win=None):
@@ -254,21 +239,7 @@ def step_sidebar():
     area.spaces.active.show_region_ui = True
     yield 0.5
     ui = pv_addon().ui
-    sidebar = region(area, 'UI')
-    ui_scale = bpy.context.preferences.system.ui_scale
-    mx = sidebar.x + sidebar.width - int(9 * ui_scale)
-    my = sidebar.y + sidebar.height - int(100 * ui_scale)
-    simulate('MOUSEMOVE', x=mx, y=my)
-    opened = False
-    for _ in range(10):
-        before = ui.DRAWN["main"]
-        redraw()
-        yield 0.4
-        if ui.DRAWN["main"] > before:
-            opened = True
-            break
-        simulate('WHEELDOWNMOUSE', 'PRESS', mx, my, ctrl=True)
-        yield 0.3
+    opened = yield from ui_steps.open_pencilvox_tab(area, ui, tries=10)
     check("Ctrl+Wheel over the sidebar opens the Pencilvox tab", opened,
           "panel drawn %d times" % ui.DRAWN["main"])
     screenshot("03_sidebar_tab.png")

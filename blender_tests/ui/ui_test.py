@@ -74,8 +74,7 @@ def finish(code=None):
     os._exit(code)
 
 
-def window():
-    return bpy.context.window_manager.windows[0]
+window, region, simulate, redraw = ui_steps.window, ui_steps.region, ui_steps.simulate, ui_steps.redraw
 
 
 def view3d():
@@ -83,10 +82,6 @@ def view3d():
         if area.type == 'VIEW_3D':
             return area
     raise RuntimeError("no 3D view")
-
-
-def region(area, kind):
-    return next(r for r in area.regions if r.type == kind)
 
 
 def override():
@@ -101,15 +96,6 @@ def screenshot(name):
     RESULTS["screenshots"].append(path)
     log("screenshot", path)
     return path
-
-
-def simulate(kind, value='NOTHING', x=0, y=0, **mods):
-    return window().event_simulate(type=kind, value=value, x=int(x), y=int(y), **mods)
-
-
-def redraw():
-    for area in window().screen.areas:
-        area.tag_redraw()
 
 
 def text_width(text, ui_scale):
@@ -159,21 +145,9 @@ def steps():
 
     # -- 1. open the Pencilvox tab: Ctrl+Wheel over the sidebar's tab strip
     # (its right edge; over a field it would change the value) cycles the tabs.
+    opened = yield from ui_steps.open_pencilvox_tab(area, ui, tries=8)
     sidebar = region(area, 'UI')
     ui_scale = bpy.context.preferences.system.ui_scale
-    mx = sidebar.x + sidebar.width - int(9 * ui_scale)
-    my = sidebar.y + sidebar.height - int(100 * ui_scale)
-    simulate('MOUSEMOVE', x=mx, y=my)
-    opened = False
-    for _ in range(8):
-        before = ui.DRAWN["main"]
-        redraw()
-        yield 0.4
-        if ui.DRAWN["main"] > before:
-            opened = True
-            break
-        simulate('WHEELDOWNMOUSE', 'PRESS', mx, my, ctrl=True)
-        yield 0.3
     if not check("sidebar shows the Pencilvox tab", opened, "panel drawn %d times" % ui.DRAWN["main"]):
         screenshot("ui_no_tab.png")
         return

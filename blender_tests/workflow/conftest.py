@@ -149,3 +149,20 @@ def red_material():
 
 def blue_material():
     return bpy.data.materials["PV Blue"]
+
+
+def small_render(scene, tmp_path):
+    """The Render button's set-up, rendered at 96 x 64 and 4 samples with the
+    drawing's guides hidden: (64, 96, 4) float pixels, row 0 at the bottom."""
+    import numpy as np
+    s = scene.pencilvox
+    assert bpy.ops.pencilvox.render() == {'FINISHED'}
+    s.drawing.hide_render = True
+    scene.cycles.samples = 4
+    scene.cycles.volume_bounces = 4
+    scene.render.resolution_x, scene.render.resolution_y = 96, 64
+    scene.render.image_settings.file_format = 'PNG'
+    scene.render.filepath = str(tmp_path / "render.png")
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(scene.render.filepath)
+    return np.array(img.pixels[:], np.float32).reshape(64, 96, 4)

@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from conftest import add_stroke, blue_material, red_material
+from conftest import add_stroke, blue_material, red_material, small_render
 
 
 def _canvas(pv, scene):
@@ -226,20 +226,9 @@ def test_render_sets_up_the_scan(sheet, pv):
 def test_cycles_renders_the_two_volumes(sheet, pv, tmp_path):
     """Paper and pigment as two volume objects render together: red where the
     red pencil went, light paper elsewhere."""
-    s = sheet.pencilvox
     _strokes(sheet, 5, 20, red_material())
     bpy.ops.pencilvox.bake()
-    assert bpy.ops.pencilvox.render() == {'FINISHED'}
-    s.drawing.hide_render = True
-    scene = sheet
-    scene.cycles.samples = 4
-    scene.cycles.volume_bounces = 4
-    scene.render.resolution_x, scene.render.resolution_y = 96, 64
-    scene.render.image_settings.file_format = 'PNG'
-    scene.render.filepath = str(tmp_path / "render.png")
-    bpy.ops.render.render(write_still=True)
-    img = bpy.data.images.load(scene.render.filepath)
-    px = np.array(img.pixels[:], np.float32).reshape(64, 96, 4)
+    px = small_render(sheet, tmp_path)
     drawn = px[22:36, 15:80, :3].mean(axis=(0, 1))      # Blender row r = sheet y r
     bare = px[45:60, 15:80, :3].mean(axis=(0, 1))
     assert bare.min() > 0.5, bare

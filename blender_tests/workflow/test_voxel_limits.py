@@ -5,10 +5,9 @@ them is refused naming "Voxel size" as the panel calls it."""
 import os
 
 import bpy
-import numpy as np
 import pytest
 
-from conftest import add_stroke, red_material
+from conftest import add_stroke, red_material, small_render
 
 # More sizes to try, e.g. PENCILVOX_TEST_VOXEL_SIZES=0.0145,0.1 (how the limit was found).
 EXTRA = [float(v) for v in os.environ.get("PENCILVOX_TEST_VOXEL_SIZES", "").split(",") if v]
@@ -18,20 +17,6 @@ def _limits():
     from pencilvox.core import drawing_doc as dd
     f = dd.SHEET_FIELDS["voxel_size_mm"]
     return f["min"], f["max"]
-
-
-def _render(scene, tmp_path):
-    s = scene.pencilvox
-    assert bpy.ops.pencilvox.render() == {'FINISHED'}
-    s.drawing.hide_render = True
-    scene.cycles.samples = 4
-    scene.cycles.volume_bounces = 4
-    scene.render.resolution_x, scene.render.resolution_y = 96, 64
-    scene.render.image_settings.file_format = 'PNG'
-    scene.render.filepath = str(tmp_path / "render.png")
-    bpy.ops.render.render(write_still=True)
-    img = bpy.data.images.load(scene.render.filepath)
-    return np.array(img.pixels[:], np.float32).reshape(64, 96, 4)
 
 
 @pytest.mark.parametrize("which", ["min", "max"] + ["extra%d" % i for i in range(len(EXTRA))])
@@ -50,7 +35,7 @@ def test_the_panel_limits_bake_and_render(addon, tmp_path, which):
     for k in range(5):
         add_stroke(scene, "pencil", [(10, 22 + 2 * k), (85, 24 + 2 * k)], material=red_material())
     assert bpy.ops.pencilvox.bake() == {'FINISHED'}, s.bake.status
-    px = _render(scene, tmp_path)
+    px = small_render(scene, tmp_path)
     drawn = px[22:34, 15:80, :3].mean(axis=(0, 1))
     bare = px[45:60, 15:80, :3].mean(axis=(0, 1))
     assert bare.min() > 0.5, (size, bare)
