@@ -78,8 +78,6 @@ sigma_a = K_SCALE * Strength * pigment_k / vs, sigma_s = S_SCALE * Strength *
 pigment_s / vs with K_SCALE = 0.5 and S_SCALE = 4/3 (Kubelka-Munk K = 2
 sigma_a, S = 3/4 sigma_s, one voxel as the unit thickness; optics.py).
 """
-import json
-import os
 from dataclasses import dataclass
 from typing import Dict, List, Sequence, Tuple
 
@@ -108,11 +106,8 @@ class PaperLook:
     loose_density: float
 
 
-def _load_looks(path=LOOKS_FILE):
-    with open(path, encoding="utf-8") as f:
-        data = json.load(f)
-    if data.get("format") != "pencilvox.paper_looks/1":
-        raise ValueError("%s: unknown format %r" % (path, data.get("format")))
+def _load_looks():
+    data = facts.load("paper_looks")    # (read and format-checked there)
     looks = {}
     for entry in data["looks"]:
         looks[entry["name"]] = PaperLook(
