@@ -48,6 +48,10 @@ def test_paper_tables_are_the_files():
     assert presets["table1-1"]["pulp"] == {"radius": 4.0, "length": 400.0, "count": 40000}
     assert presets["table1-1"]["talc"] == {"radius": 20.0, "thickness": 6.0, "count": 20054}
     assert presets["table1-2"]["pulp"]["count"] == 25000 and presets["table1-2"]["talc"]["count"] == 14582
+    # ... and its volume(%), which the presets are calibrated to (ARCHITECTURE 4.1).
+    assert presets["table1-1"]["table1"] == {"no": 1, "pulp_volume_percent": 81.106, "talc_volume_percent": 18.221}
+    assert presets["table1-2"]["table1"] == {"no": 2, "pulp_volume_percent": 70.5, "talc_volume_percent": 29.343}
+    assert presets["table1-3"]["table1"] == {"no": 3, "pulp_volume_percent": 67.994, "extrapolated": True}
     assert dd.SHEET_FIELDS["voxel_size_mm"]["default"] == 0.02 and dd.SHEET_FIELDS["depth"]["default"] == 6
 
 

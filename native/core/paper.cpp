@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -63,7 +64,60 @@ void for_each_wrap(float lo, float hi, int n, F&& f) {
 
 class PaperBuilder {
  public:
-  PaperBuilder(Canvas& canvas, const PaperParams& p, std::uint64_t seed) : canvas_(canvas), p_(p), seed_(seed) {}
+  /// With unit_density, every primitive is drawn with density 1 and the sums
+  /// are left unclamped, so each voxel holds the volume of the primitives
+  /// that cover it (draw_primitive_volumes).
+  PaperBuilder(Canvas* canvas, const PaperParams& p, std::uint64_t seed, bool unit_density = false)
+      : canvas_(canvas), p_(p), seed_(seed), unit_density_(unit_density), layers_(canvas ? canvas->paper_depth() : 0) {}
+
+  /// Makes the primitives without drawing them: for measures.
+  void make_primitives() {
+    make_fibers();
+    make_disks();
+  }
+
+  /// The z-range [lo, hi) that holds every primitive whole.
+  std::pair<float, float> z_extent() const {
+    float lo = 0.f, hi = float(p_.depth);
+    for (const Rod& rod : rods_) {
+      const float e = std::fabs(rod.slope) * rod.half_length + rod.reach;
+      lo = std::min(lo, rod.cz - e), hi = std::max(hi, rod.cz + e);
+    }
+    for (const Disk& d : disks_) lo = std::min(lo, d.cz - 0.5f * d.thickness), hi = std::max(hi, d.cz + 0.5f * d.thickness);
+    return {lo, hi};
+  }
+
+  /// Raises every primitive by dz, so a scratch volume deeper than the sheet
+  /// holds them whole.
+  void lift(float dz) {
+    for (Rod& rod : rods_) rod.cz += dz;
+    for (Disk& d : disks_) d.cz += dz;
+  }
+
+  /// Draws the primitives made (and lifted) into the canvas with unit
+  /// density and sums the two grids.
+  GeneratedVolumes draw_volumes(ProgressSink& progress) {
+    bin_primitives();
+    rasterize(progress);
+    GeneratedVolumes v;
+    v.pulp = ordered_sum(canvas_->pulp_data(), canvas_->paper_voxel_count());
+    v.talc = ordered_sum(canvas_->talc_data(), canvas_->paper_voxel_count());
+    return v;
+  }
+
+  /// The primitives' own volumes, integrated along each rod: the cross-section
+  /// is the constricted circle less the defaced segment; wander and tilt shear
+  /// it without changing its area. Disks are pi R^2 t.
+  GeneratedVolumes integrate_volumes() const {
+    std::vector<double> per_rod(rods_.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rods_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t n = r.begin(); n < r.end(); ++n) per_rod[n] = rod_volume(rods_[n]);
+    });
+    GeneratedVolumes v;
+    for (double x : per_rod) v.pulp += x;  // in index order: the same sum whatever the threads
+    for (const Disk& d : disks_) v.talc += kPi * double(d.radius) * d.radius * d.thickness;
+    return v;
+  }
 
   PaperStats run(ProgressSink& progress) {
     progress.begin("paper");
@@ -72,7 +126,7 @@ class PaperBuilder {
     bin_primitives();
     rasterize(progress);
     combine();
-    canvas_.rebuild_height();
+    canvas_->rebuild_height();
     progress.end();
     PaperStats s;
     s.fibers = p_.pulp.count;
@@ -132,6 +186,7 @@ class PaperBuilder {
     rod.slope = static_cast<float>(std::tan(rng.normal() * pp.tilt_deg * kPi / 180.0));
     rod.half_length = 0.5f * spread(rng, pp.length, 0.3);
     rod.density = spread(rng, pp.density, pp.density_spread);
+    if (unit_density_) rod.density = 1.f;  // after the draw: the same stream, the same geometry
     // Defacing cuts one face; most often the top or the bottom, as fibers
     // flatten when the sheet is pressed.
     const double face = rng.uniform() < 0.7 ? (rng.uniform() < 0.5 ? 0.5 : -0.5) * kPi + rng.normal() * 0.3
@@ -184,7 +239,7 @@ class PaperBuilder {
       fib.cy = static_cast<float>(base_y + fib.uy * fib.half_length);
       fib.cz = static_cast<float>(rod.cz + rod.slope * along + frng.uniform(-0.5, 0.5) * r0);
       fib.slope = static_cast<float>(frng.uniform(-0.15, 0.15));
-      fib.density = rod.density * 1.5f;
+      fib.density = unit_density_ ? 1.f : rod.density * 1.5f;
       fib.cut_cos = 1.f;
       fib.cut_sin = 0.f;
       const float fr = static_cast<float>(std::max(0.5, pp.radius * frng.uniform(0.12, 0.25)));
@@ -212,8 +267,37 @@ class PaperBuilder {
         disk.radius = spread(rng, tp.radius, tp.radius_spread);
         disk.thickness = spread(rng, tp.thickness, tp.thickness_spread);
         disk.density = spread(rng, tp.density, tp.density_spread);
+        if (unit_density_) disk.density = 1.f;
       }
     });
+  }
+
+  /// The volume draw_rod draws for this rod, integrated in t (midpoint rule,
+  /// steps of at most a quarter voxel) over its knot segments.
+  double rod_volume(const Rod& rod) const {
+    const float* knots = knots_.data() + std::size_t(rod.first_knot) * 3;
+    const int segments = static_cast<int>(rod.knot_count) - 1;
+    const double step = segments > 1 ? kKnotStep : 2.0 * rod.half_length;
+    double volume = 0;
+    for (int m = 0; m < segments; ++m) {
+      const float* a = knots + 3 * m;
+      const double t0 = m * step, t1 = std::min(2.0 * rod.half_length, (m + 1) * step);
+      if (t1 <= t0) continue;
+      const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) * 4)));
+      const double dt = (t1 - t0) / n;
+      for (int k = 0; k < n; ++k) {
+        const double u = ((k + 0.5) * dt + t0 - m * step) / step;  // 0..1 between knots a and a + 3
+        const double radius = a[0] + u * (a[3] - a[0]);
+        const double cut = a[2] + u * (a[5] - a[2]);
+        // draw_rod keeps e*cos + dz*sin <= cut * radius: the circle less
+        // the segment beyond cut * radius from the axis.
+        double kept = kPi;
+        if (cut < 0.5 * kNoCut && cut < 1.0)
+          kept = cut <= -1.0 ? 0.0 : std::acos(-cut) + cut * std::sqrt(1.0 - cut * cut);
+        volume += kept * radius * radius * dt;
+      }
+    }
+    return volume;
   }
 
   // ---- binning into stripes -------------------------------------------------
@@ -247,7 +331,7 @@ class PaperBuilder {
   void rasterize(ProgressSink& progress) {
     // Every preset has 6 layers: with the depth known at compile time the
     // layer loop of each column visit unrolls into a few vector operations.
-    if (p_.depth == 6) rasterize_stripes<6>(progress);
+    if (layers_ == 6) rasterize_stripes<6>(progress);
     else rasterize_stripes<0>(progress);
   }
 
@@ -296,7 +380,7 @@ class PaperBuilder {
 #endif
     // Branch-free over the few paper layers: the compiler vectorises it and
     // no mispredicted loop bounds stall the scan.
-    const int depth = Depth > 0 ? Depth : p_.depth;
+    const int depth = Depth > 0 ? Depth : layers_;
     for (int k = 0; k < depth; ++k) {
       const float overlap = std::min(hi, float(k + 1)) - std::max(lo, float(k));
       column[k] += density * std::max(overlap, 0.f);
@@ -330,13 +414,13 @@ class PaperBuilder {
 
   template <int Depth>
   void draw_rod(const Rod& rod, const Placement& pl, int i0, int i1) {
-    const int depth = Depth > 0 ? Depth : p_.depth;
+    const int depth = Depth > 0 ? Depth : layers_;
     const float cx = rod.cx + pl.shift_x, cy = rod.cy + pl.shift_y;
     const float* knots = knots_.data() + std::size_t(rod.first_knot) * 3;
     const int segments = static_cast<int>(rod.knot_count) - 1;
     const float step = segments > 1 ? kKnotStep : 2 * rod.half_length;
     const float inv_step = 1.f / std::max(step, 1e-3f);
-    float* pulp = canvas_.pulp_data();
+    float* pulp = canvas_->pulp_data();
     // A rod crosses many stripes and meets each in a few of its segments:
     // those whose t can put a column within the rod's reach of [i0, i1).
     // (Only a pruning: each segment is clipped to the stripe below.)
@@ -380,7 +464,7 @@ class PaperBuilder {
         if (y1 < y0) continue;
         const int ja = std::max(0, static_cast<int>(std::ceil(y0 + cy - 0.5f)));
         const int jb = std::min(p_.size_y - 1, static_cast<int>(std::floor(y1 + cy - 0.5f)));
-        float* column = pulp + canvas_.paper_index(i, std::max(ja, 0), 0);
+        float* column = pulp + canvas_->paper_index(i, std::max(ja, 0), 0);
         // t and the sideways offset are linear in j as well.
         const float py_a = ja + 0.5f - cy;
         const float t_a = px * rod.ux + py_a * rod.uy + rod.half_length;
@@ -418,7 +502,7 @@ class PaperBuilder {
     const int ia = std::max(i0, static_cast<int>(std::floor(cx - reach)));
     const int ib = std::min(i1, static_cast<int>(std::ceil(cx + reach)) + 1);
     const float lo = disk.cz - 0.5f * disk.thickness, hi = disk.cz + 0.5f * disk.thickness;
-    float* talc = canvas_.talc_data();
+    float* talc = canvas_->talc_data();
     for (int i = ia; i < ib; ++i) {
       const float px = i + 0.5f - cx;
       if (std::fabs(px) >= reach) continue;
@@ -430,7 +514,7 @@ class PaperBuilder {
         // Anti-aliased rim: the share of the column inside the disk edge.
         const float coverage = std::clamp(disk.radius - std::sqrt(px * px + py * py) + 0.5f, 0.f, 1.f);
         if (coverage <= 0.f) continue;
-        add_interval<Depth>(talc + canvas_.paper_index(i, j, 0), lo, hi, disk.density * coverage);
+        add_interval<Depth>(talc + canvas_->paper_index(i, j, 0), lo, hi, disk.density * coverage);
       }
     }
   }
@@ -446,9 +530,9 @@ class PaperBuilder {
 
   /// Clamps the sums and applies (L - P) U P: talc only where pulp left room.
   void combine() {
-    float* pulp = canvas_.pulp_data();
-    float* talc = canvas_.talc_data();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, canvas_.paper_voxel_count(), 1 << 16),
+    float* pulp = canvas_->pulp_data();
+    float* talc = canvas_->talc_data();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, canvas_->paper_voxel_count(), 1 << 16),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t n = r.begin(); n < r.end(); ++n) {
                           const float p = quantize(std::min(pulp[n], 1.f));
@@ -458,9 +542,27 @@ class PaperBuilder {
                       });
   }
 
-  Canvas& canvas_;
+  /// Sum in fixed chunks, added in order: the same figure whatever the threads.
+  static double ordered_sum(const float* v, std::size_t n) {
+    constexpr std::size_t kChunk = 1 << 16;
+    std::vector<double> partial((n + kChunk - 1) / kChunk, 0.0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, partial.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        double s = 0;
+        for (std::size_t k = c * kChunk, end = std::min(n, k + kChunk); k < end; ++k) s += v[k];
+        partial[c] = s;
+      }
+    });
+    double total = 0;
+    for (double s : partial) total += s;
+    return total;
+  }
+
+  Canvas* canvas_;  // null when only making primitives for a measure
   const PaperParams& p_;
   std::uint64_t seed_;
+  bool unit_density_;
+  int layers_;  // of the canvas drawn into: the sheet's, or a deeper scratch volume's
   std::vector<Rod> rods_;
   std::vector<float> knots_;
   std::vector<Disk> disks_;
@@ -483,7 +585,30 @@ CanvasShape paper_shape(const PaperParams& p) {
 PaperStats generate_paper(Canvas& canvas, const PaperParams& params, std::uint64_t seed, ProgressSink& progress) {
   if (canvas.size_x() != params.size_x || canvas.size_y() != params.size_y || canvas.paper_depth() != params.depth)
     throw std::logic_error("generate_paper: canvas shape does not match the paper parameters");
-  return PaperBuilder(canvas, params, seed).run(progress);
+  return PaperBuilder(&canvas, params, seed).run(progress);
+}
+
+GeneratedVolumes measure_primitive_volumes(const PaperParams& params, std::uint64_t seed) {
+  PaperBuilder builder(nullptr, params, seed);  // only the primitives: no voxels needed
+  builder.make_primitives();
+  return builder.integrate_volumes();
+}
+
+GeneratedVolumes draw_primitive_volumes(const PaperParams& params, std::uint64_t seed, ProgressSink& progress) {
+  PaperBuilder probe(nullptr, params, seed);
+  probe.make_primitives();
+  const auto [lo, hi] = probe.z_extent();
+  CanvasShape shape = paper_shape(params);
+  shape.paper_depth = static_cast<int>(std::ceil(hi) - std::floor(lo));
+  shape.size_z = shape.paper_depth;
+  Canvas scratch(shape);
+  PaperBuilder builder(&scratch, params, seed, true);
+  builder.make_primitives();
+  builder.lift(-std::floor(lo));
+  progress.begin("paper primitives");
+  const GeneratedVolumes v = builder.draw_volumes(progress);
+  progress.end();
+  return v;
 }
 
 PrimitiveShares primitive_shares(const PaperParams& p) {

@@ -48,4 +48,24 @@ struct PrimitiveShares {
 };
 PrimitiveShares primitive_shares(const PaperParams& params);
 
+/// Volumes (voxels) of the pulp primitives (fibers and their fibrils) and of
+/// the talc disks as generated: constricted, defaced and fringed, each
+/// primitive whole however much it overlaps others or leaves the sheet's
+/// layers, before the clamp and (L - P) U P. Their shares are our reading of
+/// Table 1's volume(%) (ARCHITECTURE 4.1).
+struct GeneratedVolumes {
+  double pulp = 0, talc = 0;
+  double pulp_share() const { return pulp / (pulp + talc); }
+  double talc_share() const { return talc / (pulp + talc); }
+};
+/// Makes the primitives of generate_paper(params, seed) again, without
+/// voxels, and integrates their volumes: fast (no scan conversion).
+GeneratedVolumes measure_primitive_volumes(const PaperParams& params, std::uint64_t seed);
+/// The same volumes by scan conversion: the primitives drawn with density 1,
+/// unclamped, into a scratch volume deep enough to hold them whole, and
+/// summed. Costs a paper generation and more memory; tests hold
+/// measure_primitive_volumes against it.
+GeneratedVolumes draw_primitive_volumes(const PaperParams& params, std::uint64_t seed,
+                                        ProgressSink& progress = null_progress());
+
 }  // namespace pencilvox

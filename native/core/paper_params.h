@@ -50,6 +50,15 @@ struct PaperParams {
   TalcParams talc;
 };
 
+/// A column of the model paper's Table 1: the volume(%) it prints for pulp
+/// and talc (our reading and how we measure it: ARCHITECTURE 4.1).
+struct Table1Column {
+  int no = 0;                     ///< the column, 1 to 3
+  double pulp_volume_percent = 0;
+  double talc_volume_percent = 0;  ///< NaN where the column is illegible
+  bool extrapolated = false;       ///< the paper's column is illegible: the preset is ours
+};
+
 /// A named starting point. Counts are given for the reference volume and
 /// scale with the sheet's volume, so any size keeps the same texture.
 struct PaperPreset {
@@ -58,6 +67,8 @@ struct PaperPreset {
   std::string description;
   PaperParams params;  ///< with counts for ref_size
   int ref_x = 0, ref_y = 0, ref_depth = 0;
+  bool has_table1 = false;  ///< a Table 1 preset, or one "like" it (the shares do not depend on the size)
+  Table1Column table1;
 };
 
 /// A numeric field of the document's paper, pulp or talc object: its

@@ -114,7 +114,12 @@ Tables parse() {
       const std::string like = entry.at("like").get<std::string>();
       bool found = false;
       for (const auto& earlier : t.presets)
-        if (earlier.name == like) p.params = earlier.params, found = true;
+        if (earlier.name == like) {
+          p.params = earlier.params;
+          p.has_table1 = earlier.has_table1;
+          p.table1 = earlier.table1;
+          found = true;
+        }
       if (!found) throw std::logic_error("data/paper_presets.json: 'like' names no earlier preset: " + like);
     }
     p.name = entry.at("name").get<std::string>();
@@ -131,6 +136,15 @@ Tables parse() {
     for (const auto& [key, value] : talc.items())
       if (key == "count") p.params.talc.count = value.get<std::int64_t>();
       else p.params.talc.*member_of(kTalcMembers, key, "talc") = value.get<double>();
+    if (entry.contains("table1")) {
+      const Json& t1 = entry.at("table1");
+      p.has_table1 = true;
+      p.table1.no = t1.at("no").get<int>();
+      p.table1.pulp_volume_percent = t1.at("pulp_volume_percent").get<double>();
+      p.table1.talc_volume_percent = t1.contains("talc_volume_percent") ? t1.at("talc_volume_percent").get<double>()
+                                                                        : std::nan("");
+      p.table1.extrapolated = t1.value("extrapolated", false);
+    }
     p.ref_x = ref.at(0).get<int>();
     p.ref_y = ref.at(1).get<int>();
     p.ref_depth = ref.at(2).get<int>();

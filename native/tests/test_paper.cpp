@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/composition.h"
@@ -77,14 +79,102 @@ TEST(Paper, CompositionMatchesTheGrids) {
   EXPECT_EQ(comp.pigment_total, 0.0);
 }
 
-TEST(Paper, PrimitiveSharesAreTableOnes) {
-  // ARCHITECTURE 4.1: No. 1 is 84 / 16 by the primitives' own volumes, No. 2 72 / 28.
+TEST(Paper, NominalPrimitiveSharesAreTableOnesPrimitives) {
+  // ARCHITECTURE 4.1: No. 1's cylinders and disks, uncut, are 84 / 16 by
+  // volume, No. 2's 72 / 28: constriction and defacing take that to the table.
   const Document one = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-1"}})");
   const Document two = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-2"}})");
   EXPECT_NEAR(primitive_shares(one.paper).pulp_share(), 0.842, 0.002);
   EXPECT_NEAR(primitive_shares(two.paper).pulp_share(), 0.719, 0.002);
-  const Document three = parse_document(R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-3"}})");
-  EXPECT_NEAR(primitive_shares(three.paper).pulp_share(), 0.67994, 0.005);
+}
+
+TEST(Paper, MeasuredVolumesAreTheVoxelsThePrimitivesCover) {
+  // The integrated volumes and the same primitives scan converted (unit
+  // density, deep enough to hold them whole) agree: the measure is of the
+  // paper as drawn, not of a model beside it.
+  for (const char* fields : {"", R"("pulp": {"constriction": 0.8, "defacing": 0.9, "fringe": 0.2})",
+                             R"("pulp": {"tilt_deg": 10}, "talc": {"radius_spread": 1})"}) {
+    const Document doc = small_paper_document(21, fields);
+    const GeneratedVolumes measured = measure_primitive_volumes(doc.paper, doc.seed);
+    const GeneratedVolumes drawn = draw_primitive_volumes(doc.paper, doc.seed);
+    EXPECT_NEAR(measured.pulp / drawn.pulp, 1.0, 0.005) << fields;
+    EXPECT_NEAR(measured.talc / drawn.talc, 1.0, 0.005) << fields;
+  }
+}
+
+TEST(Paper, RefinementTakesPulpAwayAndFringesAddIt) {
+  // 512 x 384: 2,500 fibers, so the mean of the per-fiber spreads is within
+  // 0.4 % of its expectation.
+  const auto pulp = [](const std::string& fields) {
+    const Document doc = small_paper_document(4, R"("size": [512, 384], )" + fields);
+    return measure_primitive_volumes(doc.paper, doc.seed).pulp / primitive_shares(doc.paper).pulp_volume;
+  };
+  // Unrefined fibers are the nominal cylinders (their radius varies +-15 %,
+  // so pi r^2 by 0.75 % more; the length's spread is symmetric).
+  const double plain = pulp(R"("pulp": {"constriction": 0, "defacing": 0, "fringe": 0})");
+  EXPECT_NEAR(plain, 1.0075, 0.01);
+  EXPECT_LT(pulp(R"("pulp": {"constriction": 0.5, "defacing": 0, "fringe": 0})"), plain - 0.15);
+  EXPECT_LT(pulp(R"("pulp": {"constriction": 0, "defacing": 0.5, "fringe": 0})"), plain - 0.1);
+  EXPECT_GT(pulp(R"("pulp": {"constriction": 0, "defacing": 0, "fringe": 0.2})"), plain + 0.05);
+  // Disks of one radius and thickness are pi R^2 t each.
+  const Document disks = small_paper_document(4, R"("talc": {"radius_spread": 0, "thickness_spread": 0})");
+  EXPECT_NEAR(measure_primitive_volumes(disks.paper, disks.seed).talc / primitive_shares(disks.paper).talc_volume,
+              1.0, 1e-6);
+}
+
+TEST(Paper, MeasuredSharesAreTheSameWhateverTheThreadCount) {
+  const Document doc = small_paper_document(8);
+  GeneratedVolumes one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = measure_primitive_volumes(doc.paper, doc.seed);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = measure_primitive_volumes(doc.paper, doc.seed);
+  }
+  EXPECT_EQ(one.pulp, two.pulp);
+  EXPECT_EQ(one.talc, two.talc);
+}
+
+namespace {
+/// The shares (percent) of a preset's primitives on a sheet of w x h.
+GeneratedVolumes preset_volumes(const std::string& preset, int w, int h, std::uint64_t seed) {
+  return measure_primitive_volumes(
+      parse_document(R"({"format": "pencilvox.drawing/1", "seed": )" + std::to_string(seed) +
+                     R"(, "paper": {"preset": ")" + preset + R"(", "size": [)" + std::to_string(w) + ", " +
+                     std::to_string(h) + "]}}")
+          .paper,
+      seed);
+}
+}  // namespace
+
+TEST(Paper, GeneratedPrimitivesComeWithinHalfAPointOfTableOne) {
+  // ARCHITECTURE 4.1: the calibration. A quarter of the reference sheet is
+  // 10,000 fibers: its shares are within 0.1 point of the full sheet's.
+  for (const PaperPreset& preset : paper_presets()) {
+    if (!preset.has_table1 || preset.name.rfind("table1-", 0) != 0) continue;
+    for (std::uint64_t seed : {1, 2}) {
+      const GeneratedVolumes v = preset_volumes(preset.name, 1024, 768, seed);
+      EXPECT_NEAR(100 * v.pulp_share(), preset.table1.pulp_volume_percent, 0.5) << preset.name << " seed " << seed;
+      if (!std::isnan(preset.table1.talc_volume_percent))
+        EXPECT_NEAR(100 * v.talc_share(), preset.table1.talc_volume_percent, 0.5) << preset.name << " seed " << seed;
+    }
+  }
+}
+
+TEST(Paper, GeneratedSharesAreStableAcrossSizesAndSeeds) {
+  // The counts scale with the sheet, so the shares are the texture's, not the
+  // sheet's: from a quarter of the reference sheet up they differ by little.
+  for (const char* preset : {"table1-1", "table1-2"}) {
+    double lo = 100, hi = 0;
+    for (const auto& [w, h, seed] : {std::tuple{1024, 768, 1}, std::tuple{1024, 768, 5}, std::tuple{2048, 1536, 3},
+                                     std::tuple{1536, 1536, 9}}) {
+      const double pulp = 100 * preset_volumes(preset, w, h, std::uint64_t(seed)).pulp_share();
+      lo = std::min(lo, pulp), hi = std::max(hi, pulp);
+    }
+    EXPECT_LT(hi - lo, 0.25) << preset;
+  }
 }
 
 TEST(Paper, SurfaceHasReliefThatAProbeOfRadiusFourPartlyCannotReach) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -67,6 +68,20 @@ TEST(SharedFacts, PaperPresetsAndFieldsAreTheDataFile) {
   const PaperPreset& t2 = find_paper_preset("table1-2", "paper.preset");
   EXPECT_EQ(t2.params.pulp.count, 25000);
   EXPECT_EQ(t2.params.talc.count, 14582);
+  // Pinned: Table 1's volume(%) as printed, the targets of the calibration
+  // (ARCHITECTURE 4.1); No. 3's column is illegible but for 67.994.
+  ASSERT_TRUE(t1.has_table1 && t2.has_table1);
+  EXPECT_DOUBLE_EQ(t1.table1.pulp_volume_percent, 81.106);
+  EXPECT_DOUBLE_EQ(t1.table1.talc_volume_percent, 18.221);
+  EXPECT_DOUBLE_EQ(t2.table1.pulp_volume_percent, 70.500);
+  EXPECT_DOUBLE_EQ(t2.table1.talc_volume_percent, 29.343);
+  const PaperPreset& t3 = find_paper_preset("table1-3", "paper.preset");
+  EXPECT_DOUBLE_EQ(t3.table1.pulp_volume_percent, 67.994);
+  EXPECT_TRUE(std::isnan(t3.table1.talc_volume_percent));
+  EXPECT_TRUE(t3.table1.extrapolated && !t1.table1.extrapolated && !t2.table1.extrapolated);
+  for (std::size_t n = 0; n < paper_presets().size(); ++n)
+    if (j["presets"][n].contains("table1"))
+      EXPECT_EQ(paper_presets()[n].table1.no, j["presets"][n]["table1"]["no"].get<int>());
   // "like": demo and small are table1-1's texture on smaller sheets.
   const PaperPreset& small = find_paper_preset("small", "paper.preset");
   EXPECT_EQ(small.params.pulp.count, t1.params.pulp.count);
