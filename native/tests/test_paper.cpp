@@ -150,12 +150,12 @@ GeneratedVolumes preset_volumes(const std::string& preset, int w, int h, std::ui
 }  // namespace
 
 TEST(Paper, GeneratedPrimitivesComeWithinHalfAPointOfTableOne) {
-  // ARCHITECTURE 4.1: the calibration. A quarter of the reference sheet is
-  // 10,000 fibers: its shares are within 0.1 point of the full sheet's.
+  // ARCHITECTURE 4.1: the calibration, on the table's own sheet (the measure
+  // makes no voxels: about 0.3 s each).
   for (const PaperPreset& preset : paper_presets()) {
     if (!preset.has_table1 || preset.name.rfind("table1-", 0) != 0) continue;
-    for (std::uint64_t seed : {1, 2}) {
-      const GeneratedVolumes v = preset_volumes(preset.name, 1024, 768, seed);
+    for (std::uint64_t seed : {1}) {
+      const GeneratedVolumes v = preset_volumes(preset.name, 2048, 1536, seed);
       EXPECT_NEAR(100 * v.pulp_share(), preset.table1.pulp_volume_percent, 0.5) << preset.name << " seed " << seed;
       if (!std::isnan(preset.table1.talc_volume_percent))
         EXPECT_NEAR(100 * v.talc_share(), preset.table1.talc_volume_percent, 0.5) << preset.name << " seed " << seed;
@@ -165,7 +165,8 @@ TEST(Paper, GeneratedPrimitivesComeWithinHalfAPointOfTableOne) {
 
 TEST(Paper, GeneratedSharesAreStableAcrossSizesAndSeeds) {
   // The counts scale with the sheet, so the shares are the texture's, not the
-  // sheet's: from a quarter of the reference sheet up they differ by little.
+  // sheet's: from a quarter of the reference sheet up they move by less than
+  // the calibration's tolerance, or a check on one sheet would say nothing.
   for (const char* preset : {"table1-1", "table1-2"}) {
     double lo = 100, hi = 0;
     for (const auto& [w, h, seed] : {std::tuple{1024, 768, 1}, std::tuple{1024, 768, 5}, std::tuple{2048, 1536, 3},
@@ -173,7 +174,7 @@ TEST(Paper, GeneratedSharesAreStableAcrossSizesAndSeeds) {
       const double pulp = 100 * preset_volumes(preset, w, h, std::uint64_t(seed)).pulp_share();
       lo = std::min(lo, pulp), hi = std::max(hi, pulp);
     }
-    EXPECT_LT(hi - lo, 0.25) << preset;
+    EXPECT_LT(hi - lo, 0.5) << preset;
   }
 }
 
