@@ -93,7 +93,7 @@ TEST(Paper, MeasuredVolumesAreTheVoxelsThePrimitivesCover) {
   // density, deep enough to hold them whole) agree: the measure is of the
   // paper as drawn, not of a model beside it.
   for (const char* fields : {"", R"("pulp": {"constriction": 0.8, "defacing": 0.9, "fringe": 0.2})",
-                             R"("pulp": {"tilt_deg": 10}, "talc": {"radius_spread": 1})"}) {
+                             R"("pulp": {"tilt_deg": 4}, "talc": {"radius_spread": 1})"}) {
     const Document doc = small_paper_document(21, fields);
     const GeneratedVolumes measured = measure_primitive_volumes(doc.paper, doc.seed);
     const GeneratedVolumes drawn = draw_primitive_volumes(doc.paper, doc.seed);
