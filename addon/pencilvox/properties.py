@@ -163,9 +163,6 @@ def _pressure_props(tool):
 class PencilvoxPencilTool(bpy.types.PropertyGroup):
     __annotations__ = dict(
         _pressure_props("pencil"),
-        attach=bpy.props.FloatProperty(
-            name="Attach", min=0.0, max=1.0, default=_T["pencil"]["attach"],
-            description="Share of pigment lumps fixed by attach (ballistic), the rest by drop"),
         fills=bpy.props.EnumProperty(
             name="Fills", default=_T["pencil"]["fills"],
             items=[('HATCH', "Hatch", "Fill a filled stroke (an imported SVG's shapes) with parallel "

@@ -226,7 +226,7 @@ class PENCILVOX_PT_tools(_Panel, bpy.types.Panel):
             _wrapped(layout.column(align=True), "Line width 1 is now %.3g voxels (the strokes keep "
                      "their size in mm)" % lw, context, icon='ERROR')
         for title, icon, tool, extra in (
-                ("Pencil", 'GREASEPENCIL', s.pencil_tool, ("attach", "fills", "hatch_spacing", "hatch_angle_deg")),
+                ("Pencil", 'GREASEPENCIL', s.pencil_tool, ("fills", "hatch_spacing", "hatch_angle_deg")),
                 ("Water", 'MOD_FLUIDSIM', s.water_tool, ("water", "thickness", "speed", "kernel_length")),
                 ("Eraser", 'BRUSH_DATA', s.eraser_tool, ("softness", "aspect", "angle_deg"))):
             box = layout.box()

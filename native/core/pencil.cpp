@@ -54,9 +54,12 @@ PencilReport apply_pencil(Canvas& canvas, const PencilStroke& stroke, const Penc
   const float soft = softness(pencil);
   const float binder = 0.3f + 0.7f * static_cast<float>(pencil.binder);
   const PigmentVoxel unit = unit_pigment(pencil);
-  auto fixing = [&] { return rng.uniform() < stroke.attach ? Fixing::Attach : Fixing::Drop; };
-  auto place = [&](int i, int j, float amount) {
-    report.deposited += deposit(canvas, i, j, unit.scaled(amount), fixing()).placed;
+  // The mechanism picks the fixing operator (ARCHITECTURE 4.3): a shaving
+  // is a loose crumb that falls onto whatever lies below it (drop), while
+  // pigment pressed off by adhesion sticks where the lead first meets talc or
+  // pigment, on top or beside (attach).
+  auto place = [&](int i, int j, float amount, Fixing fixing) {
+    report.deposited += deposit(canvas, i, j, unit.scaled(amount), fixing).placed;
   };
   // Adhesion: talc and pigment on top of the column accept the lead's pigment.
   auto adhere = [&](int i, int j, float pressure) {
@@ -67,7 +70,7 @@ PencilReport apply_pencil(Canvas& canvas, const PencilStroke& stroke, const Penc
     const float layer = kAdhesion * pressure * binder * soft * std::min(accepting, 1.f) *
                         static_cast<float>(rng.uniform(0.5, 1.5));
     if (layer <= 0.f) return;
-    place(i, j, layer);
+    place(i, j, layer, Fixing::Attach);
     report.adhered += layer;
   };
 
@@ -132,7 +135,7 @@ PencilReport apply_pencil(Canvas& canvas, const PencilStroke& stroke, const Penc
             // Shavings that would fly off the sheet land on its edge: never lost.
             const int i = std::clamp(static_cast<int>(std::floor(x)), 0, canvas.size_x() - 1);
             const int j = std::clamp(static_cast<int>(std::floor(y)), 0, canvas.size_y() - 1);
-            place(i, j, shaved / lumps);
+            place(i, j, shaved / lumps, Fixing::Drop);
           }
           report.peeled += shaved;
         }

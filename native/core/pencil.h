@@ -17,7 +17,8 @@
 /// A stroke shorter than 2 voxels (or of one point) is a tap: a round dot of
 /// the stroke's width at the middle of its points, where every accessible
 /// column takes an adhesion layer, pressed hardest at the centre.
-/// Lumps are fixed by `attach` with probability `attach`, else by `drop`.
+/// The mechanism picks the fixing operator (fixing.h): shavings drop
+/// (random deposition), adhesion layers attach (ballistic deposition).
 /// All randomness comes from the operation's own stream.
 #pragma once
 

@@ -17,7 +17,6 @@ struct PencilStroke {
   std::string pencil;
   std::vector<StrokePoint> points;
   float width = 8.f;
-  float attach = 0.5f;  ///< share of lumps fixed by attach (the rest: drop)
 };
 
 }  // namespace pencilvox

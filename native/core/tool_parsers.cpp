@@ -55,7 +55,10 @@ PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, cons
   s.pencil = *name;
   s.width = static_cast<float>(r.number("width", 8.0, Range::half_open(0, 512)));
   const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
-  s.attach = static_cast<float>(r.number("attach", 0.5, Range::closed(0, 1)));
+  // `attach` once chose the fixing operator per lump at random; the mechanism
+  // chooses it now (ARCHITECTURE 4.3). Older documents keep their field: it
+  // is still checked, and has no effect.
+  r.number("attach", 0.5, Range::closed(0, 1));
   s.points = parse_stroke_points(r, pressure, 1);  // one point: a tap (ARCHITECTURE 4.3)
   r.done();
   return s;

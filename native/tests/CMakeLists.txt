@@ -5,6 +5,7 @@ add_executable(pencilvox_tests
   test_canvas.cpp
   test_document.cpp
   test_eraser.cpp
+  test_fixing.cpp
   test_watering.cpp
   test_hard_inputs.cpp
   test_paper.cpp

@@ -11,6 +11,8 @@
 
 #include "core/accessibility.h"
 #include "core/drawing.h"
+#include "core/pencil.h"
+#include "core/rng.h"
 #include "tests/paper_fixture.h"
 
 using namespace pencilvox;
@@ -310,4 +312,75 @@ TEST(Pencil, TapsAreDeterministic) {
   two.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) { b.insert(b.end(), {float(i), float(j), float(k), v.amount}); });
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
+}
+
+namespace {
+
+/// Air under pigment above the surface the sheet had before the stroke
+/// (`h0`): pigment-free, non-solid voxels below a column's highest pigment.
+int pores_in_column(const Canvas& c, int i, int j, int h0) {
+  int top = -1;
+  for (int k = c.size_z() - 1; k >= 0 && top < 0; --k)
+    if (c.pigment(i, j, k).amount > 0.f) top = k;
+  int n = 0;
+  for (int k = h0; k < top; ++k) n += c.pigment(i, j, k).amount <= 0.f && !c.solid(i, j, k);
+  return n;
+}
+
+Pencil soft_red() {
+  Pencil p;
+  p.name = "red";
+  p.km = {{0.2f, 1.0f, 1.0f}, {0.5f, 0.1f, 0.1f}};
+  p.hardness = 0.2;
+  return p;
+}
+
+}  // namespace
+
+// Peel-off shavings are loose crumbs: they fall onto the material below
+// (drop), even in a pit whose talc walls would catch a lump that attaches.
+TEST(Pencil, PeelOffShavingsDropOntoTheMaterialBelow) {
+  CanvasShape shape;
+  shape.size_x = 64, shape.size_y = 16, shape.paper_depth = 6, shape.size_z = 10;
+  Canvas c(shape);
+  // A talc plateau 4 high, cut every 6 columns by a pit one column wide,
+  // 1 high, across the stroke: the column after each pit is a convex edge.
+  auto pit = [](int i) { return i % 6 == 0; };
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < (pit(i) ? 1 : 4); ++k) c.talc_data()[c.paper_index(i, j, k)] = 1.f;
+  c.rebuild_height();
+  PencilStroke s;
+  s.width = 4;
+  s.points = {{2.f, 8.f, 1.f}, {62.f, 8.f, 1.f}};
+  Rng rng(4, Stream::Operation, 0);
+  const PencilReport r = apply_pencil(c, s, soft_red(), 0.5f, rng);
+  ASSERT_GE(r.convex_edges, 9u);
+  double in_pits = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 16; ++j) {
+      if (!pit(i)) continue;
+      for (int k = 0; k < c.size_z(); ++k) in_pits += c.pigment(i, j, k).amount;
+      EXPECT_EQ(pores_in_column(c, i, j, 1), 0) << "a shaving stuck to the pit's wall at " << i << "," << j;
+    }
+  EXPECT_GT(in_pits, 0.2) << "some shavings fall into the pits behind the edges";
+}
+
+// Adhesion presses pigment onto talc and pigment wherever the lead first
+// meets it, sides included (attach): a heavy patch on the generated sheet
+// has pores under pigment, which drop alone never leaves
+// (Fixing.OnPaperDropFillsColumnsFromTheirTopUpAttachLeavesPores).
+TEST(Pencil, AdhesionAttachesAndLeavesPoresUnderPigment) {
+  std::string ops;
+  for (int n = 0; n < 8; ++n) ops += (n ? "," : "") + stroke("red", 0.9, 80 + 4 * n);
+  const Document d = doc(R"("red": {"color": "#c0282d", "hardness": 0.2, "binder": 0.8})", ops);
+  Drawing dr = make_paper(d);
+  std::vector<int> h0;
+  for (int j = 0; j < dr.canvas.size_y(); ++j)
+    for (int i = 0; i < dr.canvas.size_x(); ++i) h0.push_back(dr.canvas.height(i, j));
+  apply_operations(dr, d);
+  int pores = 0;
+  for (int j = 0; j < dr.canvas.size_y(); ++j)
+    for (int i = 0; i < dr.canvas.size_x(); ++i) pores += pores_in_column(dr.canvas, i, j, h0[j * dr.canvas.size_x() + i]);
+  EXPECT_GT(pores, 10);
 }

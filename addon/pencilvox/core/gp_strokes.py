@@ -73,7 +73,7 @@ MIN_PIXEL_FACTOR = 0.1   # Blender's hard limits of GreasePencil.pixel_factor
 MAX_PIXEL_FACTOR = 30.0
 
 TOOL_DEFAULTS = {
-    "pencil": {"pressure": 0.5, "pressure_factor": 1.0, "use_pressure": True, "attach": 0.5,
+    "pencil": {"pressure": 0.5, "pressure_factor": 1.0, "use_pressure": True,
                "fills": "HATCH", "hatch_spacing": 4.0, "hatch_angle_deg": 45.0},
     "water": {"thickness": 4.0, "water": 0.7, "pressure": 0.5, "pressure_factor": 1.0,
               "use_pressure": True, "speed": 0.5, "kernel_length": 60.0},
@@ -249,7 +249,6 @@ def convert_stroke(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None)
             raise ValueError("a pencil stroke needs a pencil (its Grease Pencil material)")
         return {"tool": "pencil", "pencil": stroke.pencil, "width": width,
                 "pressure": _r(settings["pressure"], PRESSURE_DIGITS),
-                "attach": _r(settings["attach"], PRESSURE_DIGITS),
                 "points": [point(*q) for q in pts]}
     if stroke.tool == "water":
         return {"tool": "water", "width": width,
@@ -392,7 +391,6 @@ def hatch_operations(group: Sequence[StrokeIn], sheet: Sheet, tools: Optional[Di
     ops = []
     for (x0, y0), (x1, y1) in hatch_region(rings, spacing, float(settings["hatch_angle_deg"]), covers):
         ops.append({"tool": "pencil", "pencil": group[0].fill_pencil, "width": width, "pressure": pressure,
-                    "attach": _r(settings["attach"], PRESSURE_DIGITS),
                     "points": [[_r(x0, COORD_DIGITS), _r(y0, COORD_DIGITS)],
                                [_r(x1, COORD_DIGITS), _r(y1, COORD_DIGITS)]]})
     return ops
