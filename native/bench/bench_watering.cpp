@@ -62,12 +62,11 @@ static void BM_EraserPat(benchmark::State& state) {
   pat.axis_b = 25.f;
   pat.angle_deg = 30.f;
   pat.softness = 0.7f;
-  pat.pressure = 0.5f;
   // Pats walk over the red lower half of the front lobe, a fresh spot each
   // time, so no pat finds the pigment already taken.
   int n = 0;
   for (auto _ : state) {
-    pat.centers = {{1000.f + float(n % 50) * 10.f, 500.f + float(n / 50 % 40) * 10.f}};
+    pat.pats = {{1000.f + float(n % 50) * 10.f, 500.f + float(n / 50 % 40) * 10.f, 0.5f}};
     ++n;
     benchmark::DoNotOptimize(apply_eraser(d.canvas, pat, tolerance).removed);
   }

@@ -91,37 +91,30 @@ EraserPats parse_eraser(const Json& spec, const std::string& path) {
   e.axis_b = static_cast<float>(axes[1]);
   e.angle_deg = static_cast<float>(r.number("angle_deg", 0.0, Range::closed(-360, 360)));
   e.softness = static_cast<float>(r.number("softness", 0.5, Range::closed(0, 1)));
-  e.pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
+  const float pressure = static_cast<float>(r.number("pressure", 0.5, Range::closed(0, 1)));
   e.probe_radius = static_cast<float>(r.number("probe_radius", 0.0, Range::closed(0, 256)));
   if (has_center) {
     const auto c = r.numbers("center", 2, Range::closed(-1e6, 1e6));
-    e.centers.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]));
+    e.pats.push_back({static_cast<float>(c[0]), static_cast<float>(c[1]), pressure});
     if (r.has("spacing")) fail_at(r.field_path("spacing"), "only an eraser stroke ('points') has a spacing");
   } else {
     const double spacing = r.number("spacing", std::min(axes[0], axes[1]), Range::half_open(0, 4096));
-    const Json& points = r.raw("points");
-    const std::string pp = r.field_path("points");
-    if (!points.is_array() || points.size() < 2)
-      fail_at(pp, fmt::format("an eraser stroke needs at least 2 points, got {}",
-                              points.is_array() ? std::to_string(points.size()) : "no array"));
-    std::vector<std::pair<double, double>> pts;
-    for (std::size_t n = 0; n < points.size(); ++n) {
-      const std::string at = fmt::format("{}[{}]", pp, n);
-      if (!points[n].is_array() || points[n].size() != 2) fail_at(at, "must be [x, y]");
-      pts.emplace_back(check_number(points[n][0], at + "[0]", Range::closed(-1e6, 1e6)),
-                       check_number(points[n][1], at + "[1]", Range::closed(-1e6, 1e6)));
-    }
+    // Points are [x, y] or [x, y, pressure], like a pencil's: a pat takes the
+    // pressure of its place on the polyline, interpolated between its points.
+    const std::vector<StrokePoint> pts = parse_stroke_points(r, pressure, 2);
     // Pats every `spacing` along the polyline, the first at its start.
     double carried = 0.0;
-    e.centers.emplace_back(static_cast<float>(pts[0].first), static_cast<float>(pts[0].second));
+    e.pats.push_back({pts[0].x, pts[0].y, pts[0].pressure});
     for (std::size_t n = 0; n + 1 < pts.size(); ++n) {
-      const double dx = pts[n + 1].first - pts[n].first, dy = pts[n + 1].second - pts[n].second;
+      const StrokePoint &a = pts[n], &b = pts[n + 1];
+      const double dx = double(b.x) - a.x, dy = double(b.y) - a.y;
       const double len = std::hypot(dx, dy);
       double at = spacing - carried;
       for (; at <= len; at += spacing) {
-        if (e.centers.size() >= 100000) fail_at(r.field_path("spacing"), "too small: more than 100000 pats");
-        e.centers.emplace_back(static_cast<float>(pts[n].first + dx * at / len),
-                               static_cast<float>(pts[n].second + dy * at / len));
+        if (e.pats.size() >= 100000) fail_at(r.field_path("spacing"), "too small: more than 100000 pats");
+        const double f = at / len;
+        e.pats.push_back({static_cast<float>(a.x + dx * f), static_cast<float>(a.y + dy * f),
+                          static_cast<float>(a.pressure + (double(b.pressure) - a.pressure) * f)});
       }
       carried = len - (at - spacing);
     }

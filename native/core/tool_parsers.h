@@ -23,7 +23,7 @@ PencilStroke parse_pencil_stroke(const Json& spec, const std::string& path, cons
 /// Parses `{"tool": "water", "points": [[x, y(, pressure)], ...], "width": ..., ...}`.
 WaterStroke parse_water_stroke(const Json& spec, const std::string& path);
 
-/// Parses `{"tool": "eraser", "center": [x, y] | "points": [[x, y], ...], "axes": [a, b], ...}`.
+/// Parses `{"tool": "eraser", "center": [x, y] | "points": [[x, y(, pressure)], ...], "axes": [a, b], ...}`.
 EraserPats parse_eraser(const Json& spec, const std::string& path);
 
 }  // namespace pencilvox

@@ -66,6 +66,7 @@ void report_eraser(const ToolAction&, const ToolOutcome& outcome, Json& out) {
   out["pats"] = r.pats;
   out["footprint_columns"] = r.footprint_columns;
   out["touched_columns"] = r.touched_columns;
+  out["emptied_voxels"] = r.emptied_voxels;
   out["removed"] = r.removed;
 }
 

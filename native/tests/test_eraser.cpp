@@ -2,7 +2,9 @@
 // The eraser's soft tint on a pencil patch (ARCHITECTURE 4.5).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <utility>
 #include <string>
 
 #include "core/accessibility.h"
@@ -127,4 +129,100 @@ TEST(Eraser, BadParametersNameTheirPath) {
   EXPECT_EQ(error(R"({"tool": "eraser", "center": [1, 1], "axes": [0, 4]})"), "operations[0].axes[0]: must be in (0, 4096], got 0");
   EXPECT_EQ(error(R"({"tool": "eraser", "center": [1, 1], "axes": [4, 4], "softness": 2})"),
             "operations[0].softness: must be in [0, 1], got 2");
+}
+
+namespace {
+
+/// Pigment voxels of a column.
+int pigment_voxels(const Canvas& c, int i, int j) {
+  int n = 0;
+  for (int k = 0; k < c.size_z(); ++k) n += c.pigment(i, j, k).amount > 0.f;
+  return n;
+}
+
+Drawing erased(const std::string& op) {
+  Drawing d = draw_document(doc(""));
+  apply_operations(d, parse_document(R"({"format": "pencilvox.drawing/1", "operations": [)" + op + "]}"));
+  return d;
+}
+
+}  // namespace
+
+// Paper 3.5.2: "the top few layers of accessible pigment voxels are emptied".
+TEST(Eraser, EmptiesWholeVoxelsFromTheTopDownAndNeverPassesBarePaper) {
+  const Drawing before = draw_document(doc(""));
+  const Drawing after = erased(pat(0.8, 0.9, 4));
+  const Canvas &a = before.canvas, &b = after.canvas;
+  ASSERT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), a.paper_voxel_count() * 4), 0);
+  ASSERT_EQ(std::memcmp(a.talc_data(), b.talc_data(), a.paper_voxel_count() * 4), 0);
+  // Only columns the probe reaches, on the sheet as the pat came down.
+  const OdaField oda = compute_oda({a.height_data(), a.size_x(), a.size_y()}, {0, 0, a.size_x(), a.size_y()}, 4.f);
+  int emptied = 0, changed_columns = 0;
+  for (int j = 0; j < a.size_y(); ++j)
+    for (int i = 0; i < a.size_x(); ++i) {
+      int lowest_emptied = a.size_z(), highest_kept = -1, highest_bare_above = -1;
+      for (int k = 0; k < a.size_z(); ++k) {
+        const float pa = a.pigment(i, j, k).amount, pb = b.pigment(i, j, k).amount;
+        if (pa != pb) {
+          ASSERT_EQ(pb, 0.f) << "a voxel the eraser touches is emptied, not thinned, at " << i << "," << j << "," << k;
+          lowest_emptied = std::min(lowest_emptied, k);
+          ++emptied;
+        } else if (pb > 0.f) {
+          highest_kept = k;
+        } else if (a.solid(i, j, k)) {
+          highest_bare_above = k;
+        }
+      }
+      if (lowest_emptied == a.size_z()) continue;
+      ++changed_columns;
+      ASSERT_TRUE(inside(i, j));
+      ASSERT_LT(oda.at(i, j), 0.5f) << "an inaccessible column lost pigment at " << i << "," << j;
+      EXPECT_LT(highest_kept, lowest_emptied) << "pigment is taken from the top down";
+      EXPECT_LT(highest_bare_above, lowest_emptied) << "bare paper shields what lies under it";
+    }
+  EXPECT_GT(changed_columns, 300);
+  EXPECT_GT(emptied, changed_columns) << "a firm soft pat takes more than the top voxel";
+}
+
+TEST(Eraser, MorePressureOrSoftnessEmptiesMoreLayers) {
+  // The probe is fixed, so every pat reaches the same columns: only the
+  // thickness of the emptied layers differs.
+  const Drawing before = draw_document(doc(""));
+  auto layers = [&](double softness, double pressure) {
+    const Drawing after = erased(pat(softness, pressure, 4));
+    int total = 0, deepest = 0;
+    for (int j = 0; j < before.canvas.size_y(); ++j)
+      for (int i = 0; i < before.canvas.size_x(); ++i) {
+        const int n = pigment_voxels(before.canvas, i, j) - pigment_voxels(after.canvas, i, j);
+        total += n, deepest = std::max(deepest, n);
+      }
+    return std::make_pair(total, deepest);
+  };
+  const auto light = layers(0.5, 0.3), firm = layers(0.5, 1.0), hard = layers(0.1, 0.8), soft = layers(1.0, 0.8);
+  EXPECT_GT(firm.first, light.first);
+  EXPECT_GT(firm.second, light.second);
+  EXPECT_GT(soft.first, hard.first);
+  EXPECT_GT(soft.second, hard.second);
+}
+
+TEST(Eraser, AStrokeErasesMoreWherePressureIsHigher) {
+  const Drawing before = draw_document(doc(""));
+  auto halves = [&](const char* points) {
+    const Drawing after = erased(std::string(R"({"tool": "eraser", "axes": [12, 10], "softness": 0.7, "points": )") +
+                                 points + "}");
+    double left = 0, right = 0;  // pigment taken off either half of the stroke
+    for (int j = 0; j < before.canvas.size_y(); ++j)
+      for (int i = 0; i < before.canvas.size_x(); ++i)
+        (i < 128 ? left : right) += column_pigment(before.canvas, i, j) - column_pigment(after.canvas, i, j);
+    return std::make_pair(left, right);
+  };
+  const auto rising = halves("[[40, 95, 0.1], [216, 95, 1.0]]");
+  const auto falling = halves("[[40, 95, 1.0], [216, 95, 0.1]]");
+  EXPECT_GT(rising.second, 1.5 * rising.first);
+  EXPECT_GT(falling.first, 1.5 * falling.second);
+  // Points without a pressure take the eraser's: old documents read as before.
+  const Drawing plain = erased(R"({"tool": "eraser", "axes": [12, 10], "pressure": 0.4, "points": [[40, 95], [216, 95]]})");
+  const Drawing explicit_ =
+      erased(R"({"tool": "eraser", "axes": [12, 10], "points": [[40, 95, 0.4], [216, 95, 0.4]]})");
+  EXPECT_EQ(plain.canvas.total_pigment(), explicit_.canvas.total_pigment());
 }

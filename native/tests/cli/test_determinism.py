@@ -29,7 +29,7 @@ def document(seed):
                     "attach": round(rng.uniform(0, 1), 2), "points": points})
     ops.append({"tool": "water", "width": 30, "kernel_length": 50, "points": [[-10, 60], [120, 90], [266, 80]]})
     ops.append({"tool": "water", "width": 12, "water": 0.9, "points": [[200, 10], [60, 180]]})
-    ops.append({"tool": "eraser", "points": [[30, 40], [200, 150]], "axes": [10, 6], "softness": 0.7})
+    ops.append({"tool": "eraser", "points": [[30, 40, 0.3], [200, 150, 0.9]], "axes": [10, 6], "softness": 0.7})
     return {"format": "pencilvox.drawing/1", "seed": seed, "paper": {"preset": "small"},
             "pencils": {"red": {"color": "#c0282d", "hardness": 0.3, "water_soluble": 0.9},
                         "blue": {"color": "#2850c0", "hardness": 0.8, "binder": 0.7, "water_soluble": 0.6},
