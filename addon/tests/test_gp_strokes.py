@@ -96,8 +96,11 @@ def test_water_and_eraser_operations():
     e = gs.convert_stroke(_stroke("eraser", [(0, 0), (20, 0)], [0.4, 0.8], line_width=20), sheet,
                           {"eraser": {"aspect": 0.5, "softness": 0.9}})
     assert e["tool"] == "eraser" and e["axes"] == [10.0, 5.0]
-    assert e["pressure"] == pytest.approx(0.6) and e["softness"] == 0.9
-    assert e["points"] == [[0.0, 0.0], [20.0, 0.0]]
+    assert e["pressure"] == 0.5 and e["softness"] == 0.9   # for points without their own
+    assert e["points"] == [[0.0, 0.0, 0.4], [20.0, 0.0, 0.8]]   # the tablet's pressure, point by point
+    e = gs.convert_stroke(_stroke("eraser", [(0, 0), (20, 0)], [0.4, 0.8], line_width=20), sheet,
+                          {"eraser": {"use_pressure": False, "pressure": 0.3}})
+    assert e["pressure"] == 0.3 and e["points"] == [[0.0, 0.0], [20.0, 0.0]]
 
 
 def test_pencil_stroke_needs_a_pencil():
@@ -255,3 +258,9 @@ def test_other_layers_come_first_and_keep_their_signatures():
     ops, _, sigs = gs.convert_drawing({"pencil": [a]}, sheet, others=[b])
     assert [op["points"][0][1] for op in ops] == [5.0, 1.0]
     assert sigs[1] == gs.stroke_signature(a, sheet)
+
+
+def test_eraser_operation_polyline_keeps_point_pressures():
+    op = {"tool": "eraser", "axes": [6, 4], "pressure": 0.5, "points": [[0, 0, 0.2], [10, 0]]}
+    pts, prs, width = gs.operation_polyline(op)
+    assert pts == [(0.0, 0.0), (10.0, 0.0)] and prs == [0.2, 0.5] and width == 12.0

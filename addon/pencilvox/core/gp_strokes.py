@@ -19,8 +19,7 @@ and pixel factor of a new drawing so that line width 1 is one voxel: the
 brush size in the tool settings is then the stroke width in voxels.
 
 Pressure.  Tablet pressure (``point.pressure``, 0..1) becomes each point's
-pressure, times the tool's pressure factor.  The eraser, whose pats have a
-single pressure, takes the stroke's mean pressure.
+pressure, times the tool's pressure factor, for the eraser's pats too.
 
 Layers.  Every layer of the drawing is baked by one rule (``layer_tool``):
 a layer's own setting (the panel's *Layers*: Pencil, Water, Eraser or
@@ -258,19 +257,15 @@ def convert_stroke(stroke: StrokeIn, sheet: Sheet, tools: Optional[Dict] = None)
                 "speed": _r(settings["speed"], PRESSURE_DIGITS),
                 "kernel_length": _r(settings["kernel_length"], COORD_DIGITS),
                 "points": [point(*q) for q in pts]}
-    # eraser: elliptical pats along the stroke, one pressure
-    if use_pressure:
-        mean = sum(q[2] for q in pts) / len(pts)
-        pressure = _clamp01(mean * factor)
-    else:
-        pressure = float(settings["pressure"])
+    # eraser: elliptical pats along the stroke, each with the pressure of its
+    # place on it (the solver interpolates between the points)
     a = max(MIN_WIDTH, width / 2.0)
     b = max(MIN_WIDTH, a * float(settings["aspect"]))
     return {"tool": "eraser", "axes": [_r(a, COORD_DIGITS), _r(b, COORD_DIGITS)],
             "angle_deg": _r(settings["angle_deg"], COORD_DIGITS),
             "softness": _r(settings["softness"], PRESSURE_DIGITS),
-            "pressure": _r(pressure, PRESSURE_DIGITS),
-            "points": [[_r(q[0], COORD_DIGITS), _r(q[1], COORD_DIGITS)] for q in pts]}
+            "pressure": _r(settings["pressure"], PRESSURE_DIGITS),
+            "points": [point(*q) for q in pts]}
 
 
 def layer_tool(name: str, setting: str = "AUTO"):
@@ -563,18 +558,16 @@ def operation_polyline(op: Dict) -> Tuple[List[Tuple[float, float]], List[float]
     """(points in voxels, pressures, width in voxels) to draw an operation with."""
     tool = op.get("tool")
     default_p = float(op.get("pressure", 0.5))
-    if tool == "eraser":
+    if tool == "eraser" and "center" in op:
         a = float(op.get("axes", [4.0, 4.0])[0])
-        if "center" in op:
-            cx, cy = op["center"][:2]
-            pts = [(cx - a / 2.0, cy), (cx + a / 2.0, cy)]
-        else:
-            pts = [tuple(p[:2]) for p in op.get("points", [])]
-        return pts, [default_p] * len(pts), 2.0 * a
+        cx, cy = op["center"][:2]
+        return [(cx - a / 2.0, cy), (cx + a / 2.0, cy)], [default_p] * 2, 2.0 * a
     pts, prs = [], []
     for p in op.get("points", []):
         pts.append((float(p[0]), float(p[1])))
         prs.append(float(p[2]) if len(p) > 2 else default_p)
+    if tool == "eraser":
+        return pts, prs, 2.0 * float(op.get("axes", [4.0, 4.0])[0])
     return pts, prs, float(op.get("width", 8.0))
 
 
