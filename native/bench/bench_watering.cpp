@@ -1,17 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Budgets (ARCHITECTURE 8): 52 watering strokes of width 30 and kernel 60 on the
 // pumpkin <= 1 s (examples/pumpkin/pumpkin_watered.json: the pumpkin's 1112
-// pencil strokes, then the waterings of the model paper's figure 12(b));
-// one eraser pat <= 5 ms (a soft eraser, semi-axes 40 x 25, on the pumpkin).
-// The paper and the pencil pass are built outside the timed region.
+// pencil strokes, then the waterings of the model paper's figure 12(b), probe
+// radius 2 over the red and brown areas); one eraser pat <= 5 ms (a soft
+// eraser, semi-axes 40 x 25, on the pumpkin). The paper and the pencil pass
+// are built outside the timed region. Figure 12(b)'s claim, that watering
+// evens out the density, is printed as counters: the coefficient of
+// variation of the pigment over the brushes' footprints, before and after.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "bench/bench_util.h"
 #include "core/document.h"
 #include "core/drawing.h"
 #include "core/eraser.h"
+#include "core/stroke_lanes.h"
+#include "core/watering.h"
 
 using namespace pencilvox;
 
@@ -32,23 +42,81 @@ Split split_watered() {
   return s;
 }
 
+/// Every column the waterings' footprints cover, once, in row order.
+std::vector<std::pair<int, int>> watered_columns(const Document& waterings, int nx, int ny) {
+  std::vector<std::uint8_t> mark(std::size_t(nx) * ny, 0);
+  for (const Operation& op : waterings.operations) {
+    const auto* w = std::get_if<WaterStroke>(&op.action);
+    if (!w) continue;
+    for (std::size_t n = 0; n + 1 < w->points.size(); ++n) {
+      const auto& a = w->points[n];
+      const auto& b = w->points[n + 1];
+      const SegmentFootprint fp = segment_footprint(a.x, a.y, b.x, b.y, w->width, nx, ny);
+      for (const auto& lane : fp.lanes)
+        for (const LaneColumn& c : lane) mark[std::size_t(c.y) * nx + c.x] = 1;
+    }
+  }
+  std::vector<std::pair<int, int>> out;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      if (mark[std::size_t(j) * nx + i]) out.emplace_back(i, j);
+  return out;
+}
+
+/// Coefficients of variation (standard deviation / mean) over the watered
+/// columns: of each pigment voxel's amount (the paper's "density
+/// distribution among pigment voxels") and of each column's total.
+struct Spread {
+  double voxels = 0, columns = 0;
+};
+
+Spread spread(const Canvas& c, const std::vector<std::pair<int, int>>& columns) {
+  double vs = 0, vq = 0, cs = 0, cq = 0;
+  std::size_t vn = 0;
+  for (const auto& [i, j] : columns) {
+    double total = 0;
+    for (int k = 0; k < c.size_z(); ++k) {
+      const double a = c.pigment(i, j, k).amount;
+      if (a <= 0.0) continue;
+      vs += a, vq += a * a, ++vn, total += a;
+    }
+    cs += total, cq += total * total;
+  }
+  auto cov = [](double sum, double sq, double n) {
+    const double mean = sum / n;
+    return std::sqrt(std::max(0.0, sq / n - mean * mean)) / mean;
+  };
+  return {cov(vs, vq, double(vn)), cov(cs, cq, double(columns.size()))};
+}
+
 }  // namespace
 
 static void BM_Watering52(benchmark::State& state) {
   const Split doc = split_watered();
-  double dissolved = 0;
+  double dissolved = 0, gone = 0;
+  Spread before, after;
   for (auto _ : state) {
     state.PauseTiming();
     Drawing d = draw_document(doc.pencils);
+    const auto columns = watered_columns(doc.waterings, d.canvas.size_x(), d.canvas.size_y());
+    before = spread(d.canvas, columns);
+    const double total = d.canvas.total_pigment();
     state.ResumeTiming();
     const auto reports = apply_operations(d, doc.waterings);
     state.PauseTiming();
     dissolved = 0;
     for (const auto& r : reports) dissolved += r["dissolved"].get<double>();
+    gone = total - d.canvas.total_pigment();
+    after = spread(d.canvas, columns);
     state.ResumeTiming();
   }
   state.counters["strokes"] = double(doc.waterings.operations.size());
   state.counters["dissolved"] = dissolved;
+  state.counters["lifted_or_lost"] = gone;
+  state.counters["cov_voxels_before"] = before.voxels;
+  state.counters["cov_voxels_after"] = after.voxels;
+  state.counters["cov_columns_before"] = before.columns;
+  state.counters["cov_columns_after"] = after.columns;
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
 }
 BENCHMARK(BM_Watering52)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(2);

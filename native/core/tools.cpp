@@ -45,6 +45,7 @@ void report_water(const ToolAction&, const ToolOutcome& outcome, Json& out) {
   out["clipped_columns"] = r.clipped_columns;
   out["accessible_columns"] = r.accessible_columns;
   out["source_voxels"] = r.source_voxels;
+  out["source_columns"] = r.source_columns;
   out["kernel_length"] = r.kernel_length;
   out["dissolved"] = r.dissolved;
   out["redeposited"] = r.redeposited;

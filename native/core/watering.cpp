@@ -17,11 +17,15 @@ namespace {
 // kThreshold; at the defaults (water, pressure 0.5) a fully soluble voxel
 // with a medium binder has a degree of 0.75 x noise in [0.5, 1.5).
 constexpr float kThreshold = 0.35f;
-// Below a source, the next voxel's degree is held back by its binder: at
-// binder 1 it is halved.
+// Below a source, a voxel begins to dissolve with probability
+// 1 - kBelowHold x binder (paper 3.5.1: "depending on the bonding agent"),
+// and then takes the same degree test as a wetted voxel.
 constexpr float kBelowHold = 0.5f;
+// The thinnest probe a brush pressed hard can become, voxels.
+constexpr float kMinProbe = 0.5f;
 
-/// The polyline by arc length: where the sink at arc length t and offset s lies.
+/// The polyline by arc length: where the point at arc length t and sideways
+/// offset s lies. Past the end, the last segment goes on straight.
 class Streamline {
  public:
   explicit Streamline(const std::vector<StrokePoint>& points) {
@@ -39,10 +43,18 @@ class Streamline {
     float ax, ay, vx, vy, start, length, pa, pb;
   };
   const std::vector<Segment>& segments() const { return segments_; }
-  /// Segment holding arc length t (t in [0, length)), from a hint that only grows.
+  /// Segment holding arc length t, from a hint that only grows.
   std::size_t find(float t, std::size_t hint) const {
     while (hint + 1 < segments_.size() && t >= segments_[hint + 1].start) ++hint;
     return hint;
+  }
+  /// The point at arc length t and offset s (along the normal (-vy, vx)).
+  void point(float t, float s, std::size_t& hint, float& x, float& y) const {
+    hint = find(t, hint);
+    const Segment& g = segments_[hint];
+    const float u = t - g.start;
+    x = g.ax + g.vx * u - g.vy * s;
+    y = g.ay + g.vy * u + g.vx * s;
   }
 
  private:
@@ -50,23 +62,28 @@ class Streamline {
   float length_ = 0.f;
 };
 
-/// One footprint column that gave pigment to the water, binned on the
-/// stroke's lattice: arc-length bin [bin, bin + 1) of lane `lane`.
-struct Source {
-  int bin, lane;
-  PigmentVoxel dissolved;
+/// One source voxel: emptied, its whole pigment in the water.
+struct SourceVoxel {
+  int k;
+  PigmentVoxel pigment;
 };
 
-/// A pigment packet in double, for running sums that must not drift.
+/// A footprint column that holds source voxels, with its place on the
+/// stroke: arc length t of its centre, sideways offset s, and its segment.
+struct SourceColumn {
+  int x, y;
+  float t, s;
+  std::size_t segment;
+  std::size_t first, count;  ///< its voxels in the list of source voxels
+};
+
+/// A pigment packet in double, for sums over many sources that must not drift.
 struct Packet {
   static constexpr int kChannels = 9;
   double v[kChannels] = {};
   void add(const PigmentVoxel& p, double f) {
     const float in[kChannels] = {p.amount, p.k.r, p.k.g, p.k.b, p.s.r, p.s.g, p.s.b, p.soluble, p.binder};
     for (int c = 0; c < kChannels; ++c) v[c] += f * in[c];
-  }
-  void add(const Packet& p, double f) {
-    for (int c = 0; c < kChannels; ++c) v[c] += f * p.v[c];
   }
   PigmentVoxel voxel() const {
     auto f = [&](int c) { return static_cast<float>(std::max(0.0, v[c])); };
@@ -78,9 +95,9 @@ struct Packet {
 /// order of sources does not matter and every sink settles once.
 class Sinks {
  public:
-  Sinks(Rect box) : box_(box), slot_(std::size_t(std::max(0, box.width())) * std::max(0, box.height()), -1) {}
-  void add(int i, int j, const PigmentVoxel& p) {
-    PigmentVoxel* at = nullptr;
+  explicit Sinks(Rect box) : box_(box), slot_(std::size_t(std::max(0, box.width())) * std::max(0, box.height()), -1) {}
+  void add(int i, int j, const PigmentVoxel& p, double f) {
+    Packet* at = nullptr;
     if (box_.contains(i, j)) {
       int& slot = slot_[std::size_t(j - box_.y0) * box_.width() + (i - box_.x0)];
       if (slot < 0) {
@@ -89,9 +106,9 @@ class Sinks {
       }
       at = &packets_[static_cast<std::size_t>(slot)];
     } else {
-      at = &outside_[{j, i}];  // only at a corner's rounding: rare
+      at = &outside_[{j, i}];  // only where a corner's offset leaves the footprints: rare
     }
-    *at += p;
+    at->add(p, f);
   }
   /// f(i, j, packet) for every sink, row by row over the box, then the rest.
   template <class F>
@@ -107,8 +124,8 @@ class Sinks {
  private:
   Rect box_;
   std::vector<int> slot_;
-  std::vector<PigmentVoxel> packets_;
-  std::map<std::pair<int, int>, PigmentVoxel> outside_;
+  std::vector<Packet> packets_;
+  std::map<std::pair<int, int>, Packet> outside_;
 };
 
 Rect grown(Rect r, int by, int nx, int ny) {
@@ -123,8 +140,10 @@ Rect bounds_union(Rect a, Rect b) {
 
 }  // namespace
 
-float water_probe_radius(const WaterStroke& w) {
-  return w.probe_radius > 0.f ? w.probe_radius : 0.5f * w.thickness;
+float water_probe_radius(const WaterStroke& w, float pressure) {
+  if (w.probe_radius > 0.f) return w.probe_radius;
+  // Pressed harder, the hairs splay into the grain: the probe narrows.
+  return std::max(kMinProbe, 0.5f * w.thickness * (1.5f - pressure));
 }
 
 int water_kernel_length(const WaterStroke& w) {
@@ -140,7 +159,6 @@ float water_retained(const WaterStroke& w) {
 WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float tolerance, Rng& rng) {
   WaterReport report;
   const Streamline line(stroke.points);
-  const float radius = water_probe_radius(stroke);
   const int L = water_kernel_length(stroke);
   report.kernel_length = L;
   const int nx = canvas.size_x(), ny = canvas.size_y();
@@ -156,14 +174,17 @@ WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float toleran
   box = grown(box, 2, nx, ny);
   // A column in two segments' footprints (at a corner) is the first one's.
   std::vector<std::uint8_t> seen(std::size_t(std::max(0, box.width())) * std::max(0, box.height()), 0);
-  std::vector<Source> sources;
+  std::vector<SourceColumn> columns;
+  std::vector<SourceVoxel> voxels;
   const float water_factor = 0.5f + stroke.water;
-  const int lanes_total = std::max(1, static_cast<int>(std::ceil(stroke.width)));
   for (std::size_t n = 0; n < footprints.size(); ++n) {
     const SegmentFootprint& fp = footprints[n];
     const auto& seg = line.segments()[n];
     report.clipped_columns += fp.clipped;
     if (fp.columns == 0) continue;
+    // One probe per segment, at the segment's mean pressure: ODA is a
+    // closing over the whole footprint, not a per-column quantity.
+    const float radius = water_probe_radius(stroke, 0.5f * (seg.pa + seg.pb));
     const OdaField oda = compute_oda({canvas.height_data(), nx, ny}, fp.bounds, radius);
     for (const auto& lane : fp.lanes)
       for (const LaneColumn& col : lane) {
@@ -179,7 +200,7 @@ WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float toleran
         const float press_factor = 0.5f + pressure;
         // The brush wets the top solid voxel and any loose pigment above it.
         const int h = canvas.height(col.x, col.y);
-        PigmentVoxel taken;
+        const std::size_t first = voxels.size();
         bool source_above = false;
         for (int k = column.size_z - 1; k >= 0; --k) {
           const float amount = column.amount[k];
@@ -193,95 +214,91 @@ WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float toleran
           const PigmentVoxel p = canvas.pigment(col.x, col.y, k);
           const float solubility = std::min(1.f, p.soluble / amount);
           const float binder = std::min(1.f, p.binder / amount);
-          float degree = solubility * water_factor * press_factor * (1.f - 0.5f * binder) *
-                         static_cast<float>(rng.uniform(0.5, 1.5));
-          if (!wetted) degree *= 1.f - kBelowHold * binder;
+          // Below the wetted surface only a voxel touching a source may
+          // begin to dissolve, and a firm binder keeps it from starting.
+          if (!wetted && !(rng.uniform() < 1.0 - kBelowHold * binder)) break;
+          const float degree = solubility * water_factor * press_factor * (1.f - 0.5f * binder) *
+                               static_cast<float>(rng.uniform(0.5, 1.5));
           if (!(degree > kThreshold) || solubility <= 0.f) {
             source_above = false;
             continue;
           }
-          // The soluble share leaves with its K, S, solubility and binder.
-          // What the voxel keeps is computed first and what it loses is the
-          // difference, so the ledger counts exactly what left the canvas.
-          const PigmentVoxel kept = solubility >= 1.f ? PigmentVoxel{} : p.scaled(1.f - solubility);
-          canvas.set_pigment(col.x, col.y, k, kept);
-          PigmentVoxel gone = p;
-          gone -= kept;
-          taken += gone;
-          report.dissolved += double(p.amount) - double(kept.amount);
-          ++report.source_voxels;
+          // Emptied (paper 3.5.1): the whole pigment leaves, every channel.
+          canvas.set_pigment(col.x, col.y, k, PigmentVoxel{});
+          voxels.push_back({k, p});
+          report.dissolved += double(p.amount);
           source_above = true;
         }
-        if (taken.amount > 0.f) {
+        if (voxels.size() > first) {
           canvas.update_height(col.x, col.y);
-          const int lane = std::min(lanes_total - 1, static_cast<int>(std::floor(col.s + 0.5f * stroke.width)));
-          sources.push_back({static_cast<int>(std::floor(seg.start + col.t)), std::max(0, lane), taken});
+          columns.push_back({col.x, col.y, seg.start + col.t, col.s, n, first, voxels.size() - first});
         }
       }
   }
+  report.source_voxels = voxels.size();
+  report.source_columns = columns.size();
 
-  // ---- 2. transport along the streamline ---------------------------------
-  // Weights fall linearly with the source-to-sink distance d = 0 .. L,
-  //   w(d) = c (L + 1 - d),  c = retained / sum(L + 1 - d),
-  // so each source gives `retained` of its pigment and the brush lifts the
-  // rest. On one lane the sinks are the convolution of the binned sources
-  // with w, computed with two running sums (window sum S1 and the
-  // distance-weighted S2: out = c ((L + 1) S1 - S2)) in O(bins), not O(bins L).
+  // ---- 2. transport along each source's streamline ------------------------
+  // Source voxel at depth e below its column's surface, sink d steps down
+  // its streamline: the distance over the surface is
+  //   D(d) = e + sum over steps n = 1 .. d of sqrt(1 + (H(n) - H(n - 1))^2),
+  // H the surface heights the brush left, and the weight is
+  //   w(d) = retained (L + 1 - D(d))+ / sum over d of (L + 1 - D(d))+,
+  // so each source gives `retained` (< 1) and the brush lifts the rest. A
+  // rough surface shortens the kernel: pigment settles nearer. Past the
+  // stroke's end and off the sheet the path runs on flat and its shares
+  // are lost.
   const double retained = water_retained(stroke);
-  const double c = retained / (double(L + 1) * double(L + 2) / 2.0);
-  const int lanes = lanes_total;
-  const float half = 0.5f * stroke.width;
-  // Bin m's sink sits at arc length m + 0.5: the last bin before the end.
-  const int last_bin = static_cast<int>(std::ceil(line.length() - 0.5f)) - 1;
-  std::vector<std::vector<const Source*>> by_lane(static_cast<std::size_t>(lanes));
-  double dissolved_in_water = 0.0;
-  for (const Source& s : sources) {
-    by_lane[static_cast<std::size_t>(s.lane)].push_back(&s);
-    dissolved_in_water += double(s.dissolved.amount);
-  }
+  const float end = line.length();
   Sinks sinks(box);
-  const auto& segs = line.segments();
-  double carried = 0.0;  // what reached sinks on the sheet before the end
-  std::vector<Packet> binned;
-  for (int lane = 0; lane < lanes; ++lane) {
-    const auto& list = by_lane[static_cast<std::size_t>(lane)];
-    if (list.empty()) continue;
-    int b0 = list.front()->bin, b1 = b0;
-    for (const Source* s : list) b0 = std::min(b0, s->bin), b1 = std::max(b1, s->bin);
-    const int end = std::min(b1 + L, last_bin);  // sinks beyond are past the stroke's end
-    binned.assign(static_cast<std::size_t>(b1 - b0 + 1), Packet{});
-    for (const Source* s : list) binned[static_cast<std::size_t>(s->bin - b0)].add(s->dissolved, 1.0);
-    const float offset = static_cast<float>(lane) + 0.5f - half;  // the lane's centre line
-    Packet s1, s2;
-    std::size_t at = 0;
-    for (int m = b0; m <= end; ++m) {
-      // Slide the window [m - L, m] one bin on.
-      if (m > b0) {
-        s2.add(s1, 1.0);
-        if (m - L - 1 >= b0) s2.add(binned[static_cast<std::size_t>(m - L - 1 - b0)], -double(L + 1));
-        if (m - L - 1 >= b0) s1.add(binned[static_cast<std::size_t>(m - L - 1 - b0)], -1.0);
+  const std::size_t steps = static_cast<std::size_t>(L) + 1;
+  std::vector<int> sink_x(steps), sink_y(steps);
+  std::vector<std::uint8_t> keeps(steps);
+  std::vector<double> surface(steps), raw(steps);
+  double dissolved_in_water = 0.0;
+  for (const SourceColumn& sc : columns) {
+    std::size_t hint = sc.segment;
+    double along = 0.0;
+    int prev_h = canvas.height(sc.x, sc.y);
+    const int h0 = prev_h;
+    for (std::size_t d = 0; d < steps; ++d) {
+      int i = sc.x, j = sc.y;  // the source's own column at d = 0, whatever the rounding
+      const float t = sc.t + static_cast<float>(d);
+      if (d > 0) {
+        float x, y;
+        line.point(t, sc.s, hint, x, y);
+        i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
       }
-      if (m <= b1) s1.add(binned[static_cast<std::size_t>(m - b0)], 1.0);
-      Packet out;
-      out.add(s1, c * double(L + 1));
-      out.add(s2, -c);
-      if (!(out.v[0] > 0.0)) continue;
-      const float t = static_cast<float>(m) + 0.5f;
-      at = line.find(t, at);
-      const auto& seg = segs[at];
-      const float u = t - seg.start;
-      const float x = seg.ax + seg.vx * u - seg.vy * offset, y = seg.ay + seg.vy * u + seg.vx * offset;
-      const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
-      if (!canvas.contains(i, j)) continue;  // off the sheet: lost
-      const PigmentVoxel share = out.voxel();
-      carried += double(share.amount);
-      sinks.add(i, j, share);
+      const bool on_sheet = canvas.contains(i, j);
+      const int hd = on_sheet ? canvas.height(i, j) : prev_h;
+      if (d > 0) along += std::sqrt(1.0 + double(hd - prev_h) * double(hd - prev_h));
+      prev_h = hd;
+      sink_x[d] = i, sink_y[d] = j;
+      keeps[d] = on_sheet && (d == 0 || t < end);
+      surface[d] = along;
+    }
+    for (std::size_t n = sc.first; n < sc.first + sc.count; ++n) {
+      const SourceVoxel& v = voxels[n];
+      const double e = std::abs(double(v.k) - double(h0));
+      double norm = 0.0;
+      for (std::size_t d = 0; d < steps; ++d) norm += raw[d] = std::max(0.0, double(L) + 1.0 - e - surface[d]);
+      if (!(norm > 0.0)) {
+        // Deeper than the kernel reaches: it settles back in its own column.
+        std::fill(raw.begin(), raw.end(), 0.0);
+        raw[0] = norm = 1.0;
+      }
+      dissolved_in_water += double(v.pigment.amount);
+      for (std::size_t d = 0; d < steps; ++d) {
+        if (raw[d] <= 0.0) break;  // D only grows with d
+        const double w = retained * raw[d] / norm;
+        if (keeps[d]) sinks.add(sink_x[d], sink_y[d], v.pigment, w);
+        else report.lost += w * double(v.pigment.amount);
+      }
     }
   }
   report.lifted = (1.0 - retained) * dissolved_in_water;
-  report.lost = retained * dissolved_in_water - carried;
-  sinks.settle([&](int i, int j, const PigmentVoxel& p) {
-    report.redeposited += deposit(canvas, i, j, p, Fixing::Drop).placed;
+  sinks.settle([&](int i, int j, const Packet& p) {
+    report.redeposited += deposit(canvas, i, j, p.voxel(), Fixing::Drop).placed;
   });
   return report;
 }

@@ -2,10 +2,14 @@
 // Watering a pencil patch with a wet flat brush (ARCHITECTURE 4.4): the model's
 // behaviour and its ledger.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "core/drawing.h"
 #include "core/error.h"
@@ -14,6 +18,7 @@ using namespace pencilvox;
 
 namespace {
 
+constexpr double kPi = 3.141592653589793;
 constexpr int kX0 = 40, kX1 = 150;  // the patch's extent in x
 constexpr int kY0 = 76, kY1 = 104;  // and in y; the brush covers y 75..105
 
@@ -71,6 +76,53 @@ double centroid_x(const Canvas& c) {
       m += p, mx += p * (i + 0.5);
     }
   return mx / m;
+}
+
+/// The pencil strokes of `patch` turned by `deg` about (cx, cy): hatching
+/// along the direction a water stroke at that angle will take.
+std::string turned_patch(const std::string& pencil, double deg, double cx, double cy) {
+  const double c = std::cos(deg * kPi / 180), s = std::sin(deg * kPi / 180);
+  auto at = [&](double x, double y) {
+    const double u = x - cx, v = y - cy;
+    return "[" + std::to_string(cx + c * u - s * v) + ", " + std::to_string(cy + s * u + c * v) + "]";
+  };
+  std::string ops;
+  for (int y = kY0; y <= kY1; y += 3)
+    ops += (ops.empty() ? "" : ",") + std::string(R"({"tool": "pencil", "pencil": ")") + pencil +
+           R"(", "pressure": 0.6, "points": [)" + at(kX0, y) + ", " + at(kX1, y + 1) + "]}";
+  return ops;
+}
+
+/// Normalised autocorrelation of column pigment across a stroke at angle
+/// `deg` through (cx, cy), at lags 0 .. max_lag: the field is sampled on the
+/// stroke's own lattice (along u, across v) over |u| <= half_u, |v| <= half_v.
+std::vector<double> across_autocorrelation(const Canvas& c, double deg, double cx, double cy, int half_u,
+                                           int half_v, int max_lag) {
+  const double cs = std::cos(deg * kPi / 180), sn = std::sin(deg * kPi / 180);
+  std::vector<std::vector<double>> rows;
+  double sum = 0;
+  std::size_t n = 0;
+  for (int u = -half_u; u <= half_u; ++u) {
+    std::vector<double> row;
+    for (int v = -half_v; v <= half_v; ++v) {
+      const double x = cx + cs * u - sn * v, y = cy + sn * u + cs * v;
+      row.push_back(column_pigment(c, static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))));
+      sum += row.back(), ++n;
+    }
+    rows.push_back(std::move(row));
+  }
+  const double mean = sum / double(n);
+  std::vector<double> r(static_cast<std::size_t>(max_lag + 1), 0.0);
+  for (int lag = 0; lag <= max_lag; ++lag) {
+    double acc = 0;
+    std::size_t pairs = 0;
+    for (const auto& row : rows)
+      for (std::size_t a = 0; a + static_cast<std::size_t>(lag) < row.size(); ++a, ++pairs)
+        acc += (row[a] - mean) * (row[a + static_cast<std::size_t>(lag)] - mean);
+    r[static_cast<std::size_t>(lag)] = acc / double(pairs);
+  }
+  for (int lag = max_lag; lag >= 0; --lag) r[static_cast<std::size_t>(lag)] /= r[0];
+  return r;
 }
 
 }  // namespace
@@ -209,4 +261,60 @@ TEST(Watering, BadFieldsNameTheirPath) {
   EXPECT_NE(error_of(R"({"tool": "water", "water": 1.5, "points": [[0, 0], [9, 9]]})").find("operations[10].water"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"tool": "water", "width": 30})").find("missing field 'points'"), std::string::npos);
+}
+
+TEST(Watering, PigmentFollowsTheReliefIntoThePits) {
+  const Drawing before = draw_document(doc(patch("red")));
+  const Drawing after = draw_document(doc(patch("red") + "," + water()));
+  // The pits: the lowest quarter of the patch's columns, by the paper's own
+  // height (pigment would hide the relief), over the inside of the patch.
+  const Canvas& p = before.canvas;
+  std::vector<std::pair<int, int>> columns;
+  std::vector<int> paper_height;
+  for (int j = kY0 + 1; j < kY1; ++j)
+    for (int i = kX0 + 10; i < kX1 - 5; ++i) {
+      int h = 0;
+      for (int k = 0; k < p.paper_depth(); ++k)
+        if (p.pulp(i, j, k) + p.talc(i, j, k) >= p.solid_threshold()) h = k + 1;
+      columns.emplace_back(i, j);
+      paper_height.push_back(h);
+    }
+  std::vector<int> sorted = paper_height;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 4, sorted.end());
+  const int pit_level = sorted[sorted.size() / 4];
+  auto pit_share = [&](const Canvas& c) {
+    double pits = 0, all = 0;
+    for (std::size_t n = 0; n < columns.size(); ++n) {
+      const double q = column_pigment(c, columns[n].first, columns[n].second);
+      all += q;
+      if (paper_height[n] <= pit_level) pits += q;
+    }
+    return pits / all;
+  };
+  const double share_before = pit_share(before.canvas), share_after = pit_share(after.canvas);
+  std::printf("pit share: before %.4f, after %.4f (pits: paper height <= %d)\n", share_before, share_after, pit_level);
+  EXPECT_GT(share_after, 1.15 * share_before);
+}
+
+TEST(Watering, LeavesNoStreaksAlongItsLanes) {
+  // Hatching at 30 degrees and a brush along it. Across the stroke, the
+  // watered pigment must keep the texture's own fall-off: a brush that moved
+  // pigment along a lattice of lanes would leave stripes, which show as
+  // correlation that stays up or swings across the stroke.
+  const double deg = 30, cx = 95, cy = 90;
+  const std::string hatching = turned_patch("red", deg, cx, cy);
+  const double c = std::cos(deg * kPi / 180), s = std::sin(deg * kPi / 180);
+  auto at = [&](double u) { return "[" + std::to_string(cx + c * u) + ", " + std::to_string(cy + s * u) + "]"; };
+  const std::string brush =
+      R"({"tool": "water", "width": 30, "thickness": 4, "water": 0.6, "kernel_length": 40, "points": [)" + at(-70) +
+      ", " + at(70) + "]}";
+  const Drawing dry = draw_document(doc(hatching));
+  const Drawing wet = draw_document(doc(hatching + "," + brush));
+  const int lags = 8;
+  const auto r_dry = across_autocorrelation(dry.canvas, deg, cx, cy, 40, 12, lags);
+  const auto r_wet = across_autocorrelation(wet.canvas, deg, cx, cy, 40, 12, lags);
+  for (int lag = 1; lag <= lags; ++lag) {
+    std::printf("lag %d: dry %.3f, watered %.3f\n", lag, r_dry[lag], r_wet[lag]);
+    EXPECT_NEAR(r_wet[lag], r_dry[lag], 0.12) << "lag " << lag;
+  }
 }
