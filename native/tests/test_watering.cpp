@@ -67,6 +67,27 @@ double patch_cv(const Canvas& c) {
   return std::sqrt(std::max(0.0, sq / n - mean * mean)) / mean;
 }
 
+/// Mean coefficient of variation of column pigment in 9 x 9 tiles over the
+/// patch: the grain of the density, not the drift of pigment along a stroke.
+double patch_local_cv(const Canvas& c) {
+  double sum_cv = 0;
+  int tiles = 0;
+  for (int j0 = kY0 + 1; j0 + 9 <= kY1; j0 += 9)
+    for (int i0 = kX0 + 5; i0 + 9 <= kX1 - 5; i0 += 9) {
+      double sum = 0, sq = 0;
+      for (int j = j0; j < j0 + 9; ++j)
+        for (int i = i0; i < i0 + 9; ++i) {
+          const double p = column_pigment(c, i, j);
+          sum += p, sq += p * p;
+        }
+      const double mean = sum / 81;
+      if (mean <= 0) continue;
+      sum_cv += std::sqrt(std::max(0.0, sq / 81 - mean * mean)) / mean;
+      ++tiles;
+    }
+  return sum_cv / tiles;
+}
+
 /// Pigment-weighted mean x over the brush's footprint.
 double centroid_x(const Canvas& c) {
   double m = 0, mx = 0;
@@ -317,4 +338,136 @@ TEST(Watering, LeavesNoStreaksAlongItsLanes) {
     std::printf("lag %d: dry %.3f, watered %.3f\n", lag, r_dry[lag], r_wet[lag]);
     EXPECT_NEAR(r_wet[lag], r_dry[lag], 0.12) << "lag " << lag;
   }
+}
+
+namespace {
+
+/// A document on the small sheet with the given pencils (JSON members) and operations.
+Document doc_with(const std::string& pencils, const std::string& ops) {
+  return parse_document(R"({"format": "pencilvox.drawing/1", "seed": 5, "paper": {"preset": "small"}, "pencils": {)" +
+                        pencils + R"(}, "operations": [)" + ops + "]}");
+}
+
+/// The report of a brush `brush` (JSON) applied to the drawing of `pencils` and `ops`.
+Json report_of(const std::string& pencils, const std::string& ops, const std::string& brush) {
+  Drawing d = draw_document(doc_with(pencils, ops));
+  return apply_operations(d, doc_with(pencils, brush)).at(0);
+}
+
+std::string brush(const std::string& extra) {
+  return R"({"tool": "water", "width": 30, "kernel_length": 40, "points": [[30, 90], [245, 90]])" + extra + "}";
+}
+
+}  // namespace
+
+TEST(Watering, EmptiesADissolvingVoxelWhateverItsSolubility) {
+  // Paper 3.5.1: past the threshold the voxel is emptied. Solubility makes
+  // a voxel likelier to dissolve, not a voxel dissolve by halves: each
+  // source gives up its whole pigment, so a source of a half-soluble pencil
+  // carries as much as one of a fully soluble pencil.
+  const std::string pencils = R"("half": {"color": "#c0282d", "hardness": 0.3, "water_soluble": 0.5},
+                                 "full": {"color": "#c0282d", "hardness": 0.3, "water_soluble": 1.0})";
+  const Json half = report_of(pencils, patch("half"), brush(""));
+  const Json full = report_of(pencils, patch("full"), brush(""));
+  const double per_half = half["dissolved"].get<double>() / half["source_voxels"].get<double>();
+  const double per_full = full["dissolved"].get<double>() / full["source_voxels"].get<double>();
+  EXPECT_NEAR(per_half, per_full, 0.15 * per_full);
+  EXPECT_LT(half["source_voxels"].get<double>(), full["source_voxels"].get<double>());
+}
+
+TEST(Watering, PressureDissolvesMoreAndPressesTheProbeIntoTheGrain) {
+  const std::string pencils = R"("red": {"color": "#c0282d", "hardness": 0.3, "water_soluble": 0.8})";
+  const Json light = report_of(pencils, patch("red"), brush(R"(, "pressure": 0.1)"));
+  const Json hard = report_of(pencils, patch("red"), brush(R"(, "pressure": 0.9)"));
+  EXPECT_GT(hard["accessible_columns"].get<double>(), 1.05 * light["accessible_columns"].get<double>());
+  EXPECT_GT(hard["dissolved"].get<double>(), 1.2 * light["dissolved"].get<double>());
+  // A probe radius given outright is the user's: pressure no longer moves it.
+  const Json light_r = report_of(pencils, patch("red"), brush(R"(, "pressure": 0.1, "probe_radius": 2)"));
+  const Json hard_r = report_of(pencils, patch("red"), brush(R"(, "pressure": 0.9, "probe_radius": 2)"));
+  EXPECT_EQ(hard_r["accessible_columns"], light_r["accessible_columns"]);
+  EXPECT_GT(hard_r["dissolved"].get<double>(), light_r["dissolved"].get<double>());
+}
+
+TEST(Watering, AFirmBinderHoldsTheVoxelsBelowASource) {
+  // Thick pigment (three passes of a soft lead), a loaded brush pressed hard.
+  const std::string pencils = R"("loose": {"color": "#c0282d", "hardness": 0.1, "binder": 0.05, "water_soluble": 1},
+                                 "firm": {"color": "#c0282d", "hardness": 0.1, "binder": 0.95, "water_soluble": 1})";
+  auto thick = [](const std::string& p) { return patch(p) + "," + patch(p) + "," + patch(p); };
+  const std::string hard = brush(R"(, "water": 1, "pressure": 1)");
+  const Json loose = report_of(pencils, thick("loose"), hard), firm = report_of(pencils, thick("firm"), hard);
+  auto depth = [](const Json& r) { return r["source_voxels"].get<double>() / r["source_columns"].get<double>(); };
+  std::printf("source voxels per source column: loose binder %.3f, firm binder %.3f\n", depth(loose), depth(firm));
+  EXPECT_GT(depth(loose), depth(firm) + 0.05);
+  EXPECT_GT(loose["dissolved"].get<double>(), firm["dissolved"].get<double>());
+}
+
+TEST(Watering, CreatesNoPigmentInAnyChannel) {
+  const Drawing before = draw_document(doc(patch("r", kX0, 95) + "," + patch("g", 95, kX1)));
+  const Drawing after =
+      draw_document(doc(patch("r", kX0, 95) + "," + patch("g", 95, kX1) + "," + water() + "," + water(0.9, 80)));
+  auto totals = [](const Canvas& c) {
+    std::vector<double> t(9, 0.0);
+    c.for_each_pigment([&](int, int, int, const PigmentVoxel& v) {
+      const float in[9] = {v.amount, v.k.r, v.k.g, v.k.b, v.s.r, v.s.g, v.s.b, v.soluble, v.binder};
+      for (int n = 0; n < 9; ++n) t[n] += in[n];
+    });
+    return t;
+  };
+  const auto a = totals(before.canvas), b = totals(after.canvas);
+  for (int n = 0; n < 9; ++n) {
+    if (a[n] == 0.0) {
+      EXPECT_EQ(b[n], 0.0) << "channel " << n << ": made from nothing";
+      continue;
+    }
+    EXPECT_LT(b[n], a[n]) << "channel " << n << ": the brush lifts some of every channel";
+    EXPECT_GT(b[n], 0.5 * a[n]) << "channel " << n;
+  }
+  // K and S stay tied to the amount they came with: each pencil's K = 1 per unit.
+  EXPECT_NEAR((b[1] + b[2]) / b[0], 1.0, 1e-4);
+}
+
+TEST(Watering, SameVoxelsWhateverTheThreadCount) {
+  const Document d = doc(patch("red") + "," + water() + "," + water(0.9, 80));
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return draw_document(d);
+  };
+  const Drawing one = run(1), two = run(2);
+  std::vector<float> a, b;
+  one.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+    a.insert(a.end(), {float(i), float(j), float(k), v.amount, v.k.g, v.binder});
+  });
+  two.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& v) {
+    b.insert(b.end(), {float(i), float(j), float(k), v.amount, v.k.g, v.binder});
+  });
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+TEST(Watering, Figure12bSetUpEvensOutTheDensity) {
+  // Figure 12(b) in small: wet brushes of width 30, probe radius 2 and
+  // kernel 60 over red and brown (the pumpkin's pencils); the whole
+  // figure, 52 strokes on the pumpkin, is native/bench/bench_watering.cpp.
+  const std::string pencils = R"("red": {"color": "#b3262a", "hardness": 0.35, "binder": 0.5, "water_soluble": 0.8},
+                                 "brown": {"color": "#6b3e1e", "hardness": 0.3, "binder": 0.55, "water_soluble": 0.8})";
+  const std::string drawn = patch("red", kX0, 95) + "," + patch("brown", 95, kX1);
+  std::string brushes;
+  // Back and forth, as a hand waters (and as the pumpkin's strokes run
+  // both ways): strokes that all ran one way would drag the patch
+  // downstream and scrub its upstream end down to the pits.
+  bool back = false;
+  for (int y : {84, 90, 96}) {
+    const std::string from = back ? "[245, " : "[30, ", to = back ? "[30, " : "[245, ";
+    brushes += R"(,{"tool": "water", "width": 30, "probe_radius": 2, "water": 0.6, "kernel_length": 60, "points": [)" +
+               from + std::to_string(y) + "], " + to + std::to_string(y) + "]]}";
+    back = !back;
+  }
+  const Drawing before = draw_document(doc_with(pencils, drawn));
+  const Drawing after = draw_document(doc_with(pencils, drawn + brushes));
+  const double cv_before = patch_cv(before.canvas), cv_after = patch_cv(after.canvas);
+  std::printf("figure 12(b) in small: coefficient of variation of column pigment %.3f before, %.3f after\n", cv_before,
+              cv_after);
+  std::printf("  in 9 x 9 tiles: %.3f before, %.3f after\n", patch_local_cv(before.canvas), patch_local_cv(after.canvas));
+  EXPECT_LT(cv_after, 0.95 * cv_before);
+  EXPECT_LT(patch_local_cv(after.canvas), 0.95 * patch_local_cv(before.canvas));
 }
