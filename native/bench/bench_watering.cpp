@@ -65,12 +65,44 @@ std::vector<std::pair<int, int>> watered_columns(const Document& waterings, int 
 
 /// Coefficients of variation (standard deviation / mean) over the watered
 /// columns: of each pigment voxel's amount (the paper's "density
-/// distribution among pigment voxels") and of each column's total.
+/// distribution among pigment voxels"), of each column's total, and of the
+/// column totals within 16 x 16 tiles (the grain, without the pumpkin's
+/// large-scale shading), averaged over the tiles `tiles` names.
 struct Spread {
-  double voxels = 0, columns = 0;
+  double voxels = 0, columns = 0, tiles = 0;
 };
 
-Spread spread(const Canvas& c, const std::vector<std::pair<int, int>>& columns) {
+constexpr int kTile = 16;
+
+double column_total(const Canvas& c, int i, int j) {
+  double total = 0;
+  for (int k = 0; k < c.size_z(); ++k) total += c.pigment(i, j, k).amount;
+  return total;
+}
+
+/// Corners of the 16 x 16 tiles wholly inside the watered columns and drawn
+/// (mean column pigment >= 0.2) before the watering.
+std::vector<std::pair<int, int>> drawn_tiles(const Canvas& c, const std::vector<std::pair<int, int>>& columns) {
+  const int nx = c.size_x(), ny = c.size_y();
+  std::vector<std::uint8_t> mark(std::size_t(nx) * ny, 0);
+  for (const auto& [i, j] : columns) mark[std::size_t(j) * nx + i] = 1;
+  std::vector<std::pair<int, int>> out;
+  for (int j0 = 0; j0 + kTile <= ny; j0 += kTile)
+    for (int i0 = 0; i0 + kTile <= nx; i0 += kTile) {
+      bool inside = true;
+      double sum = 0;
+      for (int j = j0; j < j0 + kTile && inside; ++j)
+        for (int i = i0; i < i0 + kTile && inside; ++i) {
+          inside = mark[std::size_t(j) * nx + i] != 0;
+          if (inside) sum += column_total(c, i, j);
+        }
+      if (inside && sum >= 0.2 * kTile * kTile) out.emplace_back(i0, j0);
+    }
+  return out;
+}
+
+Spread spread(const Canvas& c, const std::vector<std::pair<int, int>>& columns,
+              const std::vector<std::pair<int, int>>& tiles) {
   double vs = 0, vq = 0, cs = 0, cq = 0;
   std::size_t vn = 0;
   for (const auto& [i, j] : columns) {
@@ -86,7 +118,17 @@ Spread spread(const Canvas& c, const std::vector<std::pair<int, int>>& columns) 
     const double mean = sum / n;
     return std::sqrt(std::max(0.0, sq / n - mean * mean)) / mean;
   };
-  return {cov(vs, vq, double(vn)), cov(cs, cq, double(columns.size()))};
+  double tile_cov = 0;
+  for (const auto& [i0, j0] : tiles) {
+    double ts = 0, tq = 0;
+    for (int j = j0; j < j0 + kTile; ++j)
+      for (int i = i0; i < i0 + kTile; ++i) {
+        const double t = column_total(c, i, j);
+        ts += t, tq += t * t;
+      }
+    tile_cov += cov(ts, tq, double(kTile * kTile));
+  }
+  return {cov(vs, vq, double(vn)), cov(cs, cq, double(columns.size())), tile_cov / double(tiles.size())};
 }
 
 }  // namespace
@@ -95,11 +137,13 @@ static void BM_Watering52(benchmark::State& state) {
   const Split doc = split_watered();
   double dissolved = 0, gone = 0;
   Spread before, after;
+  std::vector<std::pair<int, int>> tiles;
   for (auto _ : state) {
     state.PauseTiming();
     Drawing d = draw_document(doc.pencils);
     const auto columns = watered_columns(doc.waterings, d.canvas.size_x(), d.canvas.size_y());
-    before = spread(d.canvas, columns);
+    tiles = drawn_tiles(d.canvas, columns);
+    before = spread(d.canvas, columns, tiles);
     const double total = d.canvas.total_pigment();
     state.ResumeTiming();
     const auto reports = apply_operations(d, doc.waterings);
@@ -107,7 +151,7 @@ static void BM_Watering52(benchmark::State& state) {
     dissolved = 0;
     for (const auto& r : reports) dissolved += r["dissolved"].get<double>();
     gone = total - d.canvas.total_pigment();
-    after = spread(d.canvas, columns);
+    after = spread(d.canvas, columns, tiles);
     state.ResumeTiming();
   }
   state.counters["strokes"] = double(doc.waterings.operations.size());
@@ -117,6 +161,9 @@ static void BM_Watering52(benchmark::State& state) {
   state.counters["cov_voxels_after"] = after.voxels;
   state.counters["cov_columns_before"] = before.columns;
   state.counters["cov_columns_after"] = after.columns;
+  state.counters["cov_tiles_before"] = before.tiles;
+  state.counters["cov_tiles_after"] = after.tiles;
+  state.counters["tiles"] = double(tiles.size());
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
 }
 BENCHMARK(BM_Watering52)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(2);
