@@ -37,8 +37,9 @@ std::string water(double amount = 0.6, double kernel = 40) {
          R"(, "kernel_length": )" + std::to_string(kernel) + R"(, "points": [[30, 90], [245, 90]]})";
 }
 
-Document doc(const std::string& ops, double soluble = 0.9) {
-  return parse_document(R"({"format": "pencilvox.drawing/1", "seed": 5, "paper": {"preset": "small"},
+Document doc(const std::string& ops, double soluble = 0.9, int seed = 5) {
+  return parse_document(R"({"format": "pencilvox.drawing/1", "seed": )" + std::to_string(seed) +
+                        R"(, "paper": {"preset": "small"},
       "pencils": {"red": {"color": "#c0282d", "hardness": 0.3, "water_soluble": )" +
                         std::to_string(soluble) + R"(},
                   "r": {"k": [1, 0, 0], "s": [1, 1, 1], "water_soluble": 0.9},
@@ -114,36 +115,58 @@ std::string turned_patch(const std::string& pencil, double deg, double cx, doubl
   return ops;
 }
 
-/// Normalised autocorrelation of column pigment across a stroke at angle
-/// `deg` through (cx, cy), at lags 0 .. max_lag: the field is sampled on the
-/// stroke's own lattice (along u, across v) over |u| <= half_u, |v| <= half_v.
-std::vector<double> across_autocorrelation(const Canvas& c, double deg, double cx, double cy, int half_u,
-                                           int half_v, int max_lag) {
+/// Column pigment sampled on a stroke's own lattice: rows along u (the
+/// stroke at angle `deg` through (cx, cy)), each row the line across it at
+/// v = -half_v .. half_v.
+std::vector<std::vector<double>> stroke_lattice(const Canvas& c, double deg, double cx, double cy, int half_u,
+                                                int half_v) {
   const double cs = std::cos(deg * kPi / 180), sn = std::sin(deg * kPi / 180);
   std::vector<std::vector<double>> rows;
-  double sum = 0;
-  std::size_t n = 0;
   for (int u = -half_u; u <= half_u; ++u) {
     std::vector<double> row;
     for (int v = -half_v; v <= half_v; ++v) {
       const double x = cx + cs * u - sn * v, y = cy + sn * u + cs * v;
       row.push_back(column_pigment(c, static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))));
-      sum += row.back(), ++n;
     }
     rows.push_back(std::move(row));
   }
-  const double mean = sum / double(n);
+  return rows;
+}
+
+/// Normalised autocorrelation across the stroke at lags 0 .. max_lag, each
+/// line across taken about its own mean. A stripe runs along the stroke, so
+/// it lives in every line alike and stays in this measure; what the lines'
+/// own means remove is the drift of pigment along the stroke, which a brush
+/// makes by design (it carries pigment downstream) and which, with one mean
+/// for the whole field, would add the same correlation to every lag.
+std::vector<double> across_autocorrelation(const std::vector<std::vector<double>>& rows, int max_lag) {
   std::vector<double> r(static_cast<std::size_t>(max_lag + 1), 0.0);
-  for (int lag = 0; lag <= max_lag; ++lag) {
-    double acc = 0;
-    std::size_t pairs = 0;
-    for (const auto& row : rows)
-      for (std::size_t a = 0; a + static_cast<std::size_t>(lag) < row.size(); ++a, ++pairs)
-        acc += (row[a] - mean) * (row[a + static_cast<std::size_t>(lag)] - mean);
-    r[static_cast<std::size_t>(lag)] = acc / double(pairs);
+  std::vector<std::size_t> pairs(r.size(), 0);
+  for (const auto& row : rows) {
+    double mean = 0;
+    for (double p : row) mean += p;
+    mean /= double(row.size());
+    for (int lag = 0; lag <= max_lag; ++lag)
+      for (std::size_t a = 0; a + static_cast<std::size_t>(lag) < row.size(); ++a) {
+        r[static_cast<std::size_t>(lag)] += (row[a] - mean) * (row[a + static_cast<std::size_t>(lag)] - mean);
+        ++pairs[static_cast<std::size_t>(lag)];
+      }
   }
+  for (std::size_t lag = 0; lag < r.size(); ++lag) r[lag] /= double(pairs[lag]);
   for (int lag = max_lag; lag >= 0; --lag) r[static_cast<std::size_t>(lag)] /= r[0];
   return r;
+}
+
+/// Variance over the offsets across the stroke of the pigment's mean along
+/// it: what a stripe parallel to the stroke adds to.
+double across_profile_variance(const std::vector<std::vector<double>>& rows) {
+  std::vector<double> profile(rows.front().size(), 0.0);
+  for (const auto& row : rows)
+    for (std::size_t v = 0; v < row.size(); ++v) profile[v] += row[v] / double(rows.size());
+  double sum = 0, sq = 0;
+  for (double p : profile) sum += p, sq += p * p;
+  const double mean = sum / double(profile.size());
+  return sq / double(profile.size()) - mean * mean;
 }
 
 }  // namespace
@@ -318,10 +341,15 @@ TEST(Watering, PigmentFollowsTheReliefIntoThePits) {
 }
 
 TEST(Watering, LeavesNoStreaksAlongItsLanes) {
-  // Hatching at 30 degrees and a brush along it. Across the stroke, the
-  // watered pigment must keep the texture's own fall-off: a brush that moved
-  // pigment along a lattice of lanes would leave stripes, which show as
-  // correlation that stays up or swings across the stroke.
+  // Hatching at 30 degrees and a brush along it, on four seeds (one sheet's
+  // 25 x 81 columns leave the measure a spread of about 0.05 from seed to
+  // seed). A brush that moved pigment along a lattice of lanes, or rounded
+  // its streamlines onto a few offsets, would leave stripes parallel to the
+  // stroke: across it, correlation that stays up or swings with the
+  // stripes' period, and a profile across the stroke that does not even
+  // out. Sources of every fifth column snapped to offsets 3 apart lift lags
+  // 3 and 6 by 0.11-0.13 here and keep the profile's spread (0.96 x); all
+  // of them snapped, every lag moves by 0.7.
   const double deg = 30, cx = 95, cy = 90;
   const std::string hatching = turned_patch("red", deg, cx, cy);
   const double c = std::cos(deg * kPi / 180), s = std::sin(deg * kPi / 180);
@@ -329,15 +357,27 @@ TEST(Watering, LeavesNoStreaksAlongItsLanes) {
   const std::string brush =
       R"({"tool": "water", "width": 30, "thickness": 4, "water": 0.6, "kernel_length": 40, "points": [)" + at(-70) +
       ", " + at(70) + "]}";
-  const Drawing dry = draw_document(doc(hatching));
-  const Drawing wet = draw_document(doc(hatching + "," + brush));
-  const int lags = 8;
-  const auto r_dry = across_autocorrelation(dry.canvas, deg, cx, cy, 40, 12, lags);
-  const auto r_wet = across_autocorrelation(wet.canvas, deg, cx, cy, 40, 12, lags);
+  const int lags = 8, seeds[] = {5, 6, 7, 8};
+  std::vector<double> r_dry(lags + 1, 0.0), r_wet(lags + 1, 0.0);
+  double profile_dry = 0, profile_wet = 0;
+  for (int seed : seeds) {
+    const Drawing dry = draw_document(doc(hatching, 0.9, seed));
+    const Drawing wet = draw_document(doc(hatching + "," + brush, 0.9, seed));
+    const auto rows_dry = stroke_lattice(dry.canvas, deg, cx, cy, 40, 12);
+    const auto rows_wet = stroke_lattice(wet.canvas, deg, cx, cy, 40, 12);
+    const auto a = across_autocorrelation(rows_dry, lags), b = across_autocorrelation(rows_wet, lags);
+    for (int lag = 0; lag <= lags; ++lag) r_dry[lag] += a[lag] / 4, r_wet[lag] += b[lag] / 4;
+    profile_dry += across_profile_variance(rows_dry), profile_wet += across_profile_variance(rows_wet);
+  }
   for (int lag = 1; lag <= lags; ++lag) {
     std::printf("lag %d: dry %.3f, watered %.3f\n", lag, r_dry[lag], r_wet[lag]);
-    EXPECT_NEAR(r_wet[lag], r_dry[lag], 0.12) << "lag " << lag;
+    EXPECT_NEAR(r_wet[lag], r_dry[lag], 0.08) << "lag " << lag;
   }
+  // Moving pigment along the stroke keeps the hatching's own lines (they
+  // run along it) and adds none: the profile across the stroke evens out
+  // (to about half its spread).
+  std::printf("spread of the across-stroke profile: dry %.5f, watered %.5f\n", profile_dry / 4, profile_wet / 4);
+  EXPECT_LT(profile_wet, 0.85 * profile_dry);
 }
 
 namespace {
