@@ -48,13 +48,21 @@ class Streamline {
     while (hint + 1 < segments_.size() && t >= segments_[hint + 1].start) ++hint;
     return hint;
   }
-  /// The point at arc length t and offset s (along the normal (-vy, vx)).
-  void point(float t, float s, std::size_t& hint, float& x, float& y) const {
-    hint = find(t, hint);
-    const Segment& g = segments_[hint];
-    const float u = t - g.start;
-    x = g.ax + g.vx * u - g.vy * s;
-    y = g.ay + g.vy * u + g.vx * s;
+  /// How far the point at offset s moves from arc length t0, on segment
+  /// `from`, to arc length t0 + d: d v while it stays on that segment (the
+  /// same shift, to the bit, for every column that starts there), else the
+  /// difference of the two points, in double.
+  void shift(float t0, float s, std::size_t from, double d, std::size_t& hint, double& dx, double& dy) const {
+    hint = find(static_cast<float>(t0 + d), hint);
+    const Segment& a = segments_[from];
+    if (hint == from) {
+      dx = double(a.vx) * d, dy = double(a.vy) * d;
+      return;
+    }
+    const Segment& b = segments_[hint];
+    const double ua = double(t0) - a.start, ub = double(t0) + d - b.start;
+    dx = (b.ax + b.vx * ub - double(b.vy) * s) - (a.ax + a.vx * ua - double(a.vy) * s);
+    dy = (b.ay + b.vy * ub + double(b.vx) * s) - (a.ay + a.vy * ua + double(a.vx) * s);
   }
 
  private:
@@ -265,9 +273,17 @@ WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float toleran
       int i = sc.x, j = sc.y;  // the source's own column at d = 0, whatever the rounding
       const float t = sc.t + static_cast<float>(d);
       if (d > 0) {
-        float x, y;
-        line.point(t, sc.s, hint, x, y);
-        i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
+        // The streamline leaves the source column's centre. Moving that
+        // centre (not the point rebuilt from t and s, whose float rounding
+        // differs from column to column) gives every source on a segment
+        // the same whole-column shift at step d: the sources map one to one
+        // onto the sinks. At 30 degrees half the steps land exactly on a
+        // column boundary, and rebuilt points sent about 1 in 8 sources to
+        // the neighbouring sink, two sources onto one, more of them at some
+        // offsets across the stroke than at others.
+        double dx, dy;
+        line.shift(sc.t, sc.s, sc.segment, double(d), hint, dx, dy);
+        i = sc.x + static_cast<int>(std::floor(0.5 + dx)), j = sc.y + static_cast<int>(std::floor(0.5 + dy));
       }
       const bool on_sheet = canvas.contains(i, j);
       const int hd = on_sheet ? canvas.height(i, j) : prev_h;

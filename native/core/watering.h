@@ -16,7 +16,9 @@
 ///  2. Transport, a line integral convolution along the stroke seen from the
 ///     source side (the paper's "contribution a voxel gives"). Each source
 ///     voxel follows its own streamline, the stroke's polyline at its own
-///     sideways offset, over the height field left by the dissolution: the
+///     sideways offset traced from its column's centre (so all sources of a
+///     segment step alike and map one to one onto sinks, with no lanes),
+///     over the height field left by the dissolution: the
 ///     sink d voxels downstream lies on the surface of the column there, and
 ///     its weight falls with the source-to-sink distance over the surface,
 ///     the source's depth below it and every rise and fall on the way

@@ -11,8 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "core/canvas.h"
 #include "core/drawing.h"
 #include "core/error.h"
+#include "core/rng.h"
+#include "core/watering.h"
 
 using namespace pencilvox;
 
@@ -510,4 +513,49 @@ TEST(Watering, Figure12bSetUpEvensOutTheDensity) {
   std::printf("  in 9 x 9 tiles: %.3f before, %.3f after\n", patch_local_cv(before.canvas), patch_local_cv(after.canvas));
   EXPECT_LT(cv_after, 0.95 * cv_before);
   EXPECT_LT(patch_local_cv(after.canvas), 0.95 * patch_local_cv(before.canvas));
+}
+
+TEST(Watering, CarriesAnEvenLayerOnFlatPaperAsAWhole) {
+  // One even layer of fully soluble pigment on flat paper, a loaded brush
+  // at 30 degrees pressed hard: every pigment voxel dissolves and every
+  // source's kernel is the same. A streamline that leaves its own column
+  // the same way as every other on the segment sends the layer on as a
+  // whole, so the columns well inside the brush all end alike. At 30 degrees every
+  // other step lands on a column boundary: streamlines rebuilt column by
+  // column from their float coordinates broke those ties differently and
+  // left some sinks a double share and others none.
+  CanvasShape shape;
+  shape.size_x = 200, shape.size_y = 140, shape.paper_depth = 2, shape.size_z = 8;
+  Canvas canvas(shape);
+  std::fill(canvas.pulp_data(), canvas.pulp_data() + canvas.paper_voxel_count(), 1.f);
+  const PigmentVoxel layer{0.6f, {0.6f, 0.3f, 0.1f}, {0.1f, 0.1f, 0.1f}, 0.6f, 0.f};
+  for (int j = 0; j < shape.size_y; ++j)
+    for (int i = 0; i < shape.size_x; ++i) canvas.set_pigment(i, j, 2, layer);
+  canvas.rebuild_height();
+  const double deg = 30, c = std::cos(deg * kPi / 180), s = std::sin(deg * kPi / 180);
+  const float ax = 20, ay = 30, length = 150;
+  WaterStroke brush;
+  brush.points = {{ax, ay, 1.f}, {ax + float(c * length), ay + float(s * length), 1.f}};
+  brush.width = 24, brush.water = 1, brush.kernel_length = 20;
+  Rng rng(5, Stream::Operation, 0);
+  const WaterReport report = apply_water(canvas, brush, 0.5f, rng);
+  ASSERT_GT(report.source_columns, 3000u);
+  ASSERT_EQ(report.source_columns, report.accessible_columns) << "every column the brush reaches dissolves";
+  // Inside: a kernel from the brush's start (every sink there has all its
+  // sources) and from its end (kernels that reach past it climb the
+  // untouched layer there, which shortens them), two voxels from its sides.
+  const int L = report.kernel_length;
+  double lo = 1e9, hi = 0;
+  int inside = 0;
+  for (int j = 0; j < shape.size_y; ++j)
+    for (int i = 0; i < shape.size_x; ++i) {
+      const double u = (i + 0.5 - ax) * c + (j + 0.5 - ay) * s, v = -(i + 0.5 - ax) * s + (j + 0.5 - ay) * c;
+      if (u < L + 2 || u > length - L - 2 || std::abs(v) > brush.width / 2 - 2) continue;
+      const double p = column_pigment(canvas, i, j);
+      lo = std::min(lo, p), hi = std::max(hi, p), ++inside;
+    }
+  std::printf("%d columns inside the brush: pigment %.6f .. %.6f\n", inside, lo, hi);
+  ASSERT_GT(inside, 1000);
+  EXPECT_GT(lo, 0.5 * 0.6);
+  EXPECT_LT(hi - lo, 1e-5 * hi);
 }
