@@ -41,12 +41,13 @@ Layer km_layer(float k, float s) {
 
 /// The paper's optics by occupancy, for one look and solid threshold: the
 /// Kubelka-Munk S and K of a voxel of paper (to mix with pigment) and the
-/// layer it makes on its own (paper-only voxels are a table look-up).
+/// half-voxel layer it makes on its own (paper-only sub-layers are a table
+/// look-up).
 struct PaperOptics {
   static constexpr int kBins = 1024;  // occupancy steps of 1/1023
   float s[kBins];
   float k[3][kBins];
-  Layer layer[kBins][3];
+  Layer half_layer[kBins][3];
   PaperOptics(const PaperLook& look, float threshold) {
     const float ratio[3] = {km_ratio(look.color.r), km_ratio(look.color.g), km_ratio(look.color.b)};
     for (int n = 0; n < kBins; ++n) {
@@ -54,7 +55,7 @@ struct PaperOptics {
       s[n] = 0.75f * look.optical_depth(occupancy, threshold);  // S = 3/4 sigma_s
       for (int ch = 0; ch < 3; ++ch) {
         k[ch][n] = ratio[ch] * s[n];  // K / S of the look's color
-        layer[n][ch] = km_layer(k[ch][n], s[n]);
+        half_layer[n][ch] = km_layer(0.5f * k[ch][n], 0.5f * s[n]);
       }
     }
   }
@@ -63,48 +64,129 @@ struct PaperOptics {
   }
 };
 
-/// Kubelka-Munk reflectance of one column, linear RGB, layers added from the
-/// top down: pigment voxels are layers of K = pigment_k and S = pigment_s
-/// (one voxel the unit thickness) mixed with the paper of that voxel.
-template <bool kPigment>
-inline void column_reflectance(const float* pulp, const float* talc, int depth, const Canvas::PigmentColumn& pig,
-                               const PaperOptics& po, float out[3]) {
-  int top = depth - 1;
-  if (kPigment && pig.amount)
-    for (int k = pig.size_z - 1; k >= depth; --k)
-      if (pig.amount[k] > 0.f) {
-        top = k;
-        break;
-      }
-  float r[3] = {0.f, 0.f, 0.f}, r_below[3] = {0.f, 0.f, 0.f}, t[3] = {1.f, 1.f, 1.f};
-  // Stacking (ARCHITECTURE 5): R = R1 + T1^2 R2 / (1 - R1 R2), seen from above;
-  // r_below is the stack's reflectance from below, to add the next layer.
-  // One division for the three channels' 1 / (1 - R1 R2).
-  auto add_below = [&](const Layer* l) {
-    const float q0 = 1.f - r_below[0] * l[0].r, q1 = 1.f - r_below[1] * l[1].r, q2 = 1.f - r_below[2] * l[2].r;
-    const float inv = 1.f / (q0 * q1 * q2);
-    const float d[3] = {q1 * q2 * inv, q0 * q2 * inv, q0 * q1 * inv};
-    for (int ch = 0; ch < 3; ++ch) {
-      r[ch] += t[ch] * t[ch] * l[ch].r * d[ch];
-      r_below[ch] = l[ch].r + l[ch].t * l[ch].t * r_below[ch] * d[ch];
-      t[ch] *= l[ch].t * d[ch];
-    }
-  };
-  for (int k = top; k >= 0; --k) {
-    const int b = k < depth ? PaperOptics::bin(pulp[k] + talc[k]) : 0;
-    if (kPigment && pig.amount && k < pig.size_z && pig.amount[k] > 0.f) {
-      // Pigment lies on the paper of its voxel (it fills the pores above the
-      // fibers' surface, which Cycles' interpolated iso-surface puts low in
-      // the voxel): a pigment layer over the voxel's paper layer.
-      Layer l[3];
-      for (int ch = 0; ch < 3; ++ch) l[ch] = km_layer(pig.k[3 * k + ch], pig.s[3 * k + ch]);
-      add_below(l);
-    }
-    if (b > 0) add_below(po.layer[b]);
-    if (t[0] < kOpaque && t[1] < kOpaque && t[2] < kOpaque) break;  // nothing below shows
+/// The voxels around one column as Cycles reconstructs them (ARCHITECTURE 6).
+/// Cycles samples the grids trilinearly between voxel centres, so within a
+/// column's footprint pigment and paper of the neighbouring columns and
+/// layers blend in, and pigment shares its voxel with the paper there: one
+/// medium whose K and S are the sums of both (Duncan's mixing rule, as
+/// Cycles adds the coefficients). A column is seen as four sub-columns at
+/// (+-1/4, +-1/4) voxel, each a stack of half-voxel sub-layers at +-1/4 in z,
+/// every value trilinear there; its reflectance is their mean. Outside the
+/// sheet and below it is empty, as in Cycles.
+class Reconstruction {
+ public:
+  Reconstruction(const Canvas& c, const PaperOptics& optics) : c_(c), po_(optics), depth_(c.paper_depth()) {
+    const std::size_t n = std::size_t(c.size_z()) + 2;
+    occ_.resize(n), k_.resize(3 * n), s_.resize(3 * n);
   }
-  out[0] = r[0], out[1] = r[1], out[2] = r[2];
-}
+
+  /// Linear RGB reflectance of column (i, j).
+  void reflectance(int i, int j, float out[3]) {
+    int top = -1;  // highest layer with anything in the 3 x 3 neighbourhood
+    bool pigment = false;
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        if (!c_.contains(i + di, j + dj)) continue;
+        top = std::max(top, depth_ - 1);
+        const Canvas::PigmentColumn p = c_.pigment_column(i + di, j + dj);
+        if (!p.amount) continue;
+        for (int k = p.size_z - 1; k >= 0; --k)
+          if (p.amount[k] > 0.f) {
+            top = std::max(top, k), pigment = true;
+            break;
+          }
+      }
+    out[0] = out[1] = out[2] = 0.f;
+    if (top < 0) return;
+    // The layer above the top gets a quarter of it in its lower half.
+    const int layers = std::min(top + 2, c_.size_z());
+    for (int dx = -1; dx <= 1; dx += 2)
+      for (int dy = -1; dy <= 1; dy += 2) {
+        gather(i, j, dx, dy, layers, pigment);
+        float r[3];
+        if (pigment)
+          stack<true>(layers, r);
+        else
+          stack<false>(layers, r);
+        out[0] += 0.25f * r[0], out[1] += 0.25f * r[1], out[2] += 0.25f * r[2];
+      }
+  }
+
+ private:
+  /// Bilinear values at (i + dx/4, j + dy/4) for layers [0, layers), into
+  /// occ_, k_, s_ shifted by one (index 0 is the empty layer below the sheet).
+  void gather(int i, int j, int dx, int dy, int layers, bool pigment) {
+    std::fill(occ_.begin(), occ_.begin() + layers + 2, 0.f);
+    if (pigment) {
+      std::fill(k_.begin(), k_.begin() + 3 * (layers + 2), 0.f);
+      std::fill(s_.begin(), s_.begin() + 3 * (layers + 2), 0.f);
+    }
+    const int ci[4] = {i, i + dx, i, i + dx}, cj[4] = {j, j, j + dy, j + dy};
+    const float w[4] = {9.f / 16, 3.f / 16, 3.f / 16, 1.f / 16};
+    for (int n = 0; n < 4; ++n) {
+      if (!c_.contains(ci[n], cj[n])) continue;
+      const std::size_t base = c_.paper_index(ci[n], cj[n], 0);
+      const float* pulp = c_.pulp_data() + base;
+      const float* talc = c_.talc_data() + base;
+      for (int k = 0; k < std::min(depth_, layers); ++k) occ_[k + 1] += w[n] * (pulp[k] + talc[k]);
+      if (!pigment) continue;
+      const Canvas::PigmentColumn p = c_.pigment_column(ci[n], cj[n]);
+      if (!p.amount) continue;
+      for (int k = 0; k < std::min(p.size_z, layers); ++k) {
+        if (p.amount[k] == 0.f) continue;
+        for (int ch = 0; ch < 3; ++ch) {
+          k_[3 * (k + 1) + ch] += w[n] * p.k[3 * k + ch];
+          s_[3 * (k + 1) + ch] += w[n] * p.s[3 * k + ch];
+        }
+      }
+    }
+  }
+
+  /// Kubelka-Munk stacking of the sub-layers from the top down (ARCHITECTURE
+  /// 5): R = R1 + T1^2 R2 / (1 - R1 R2) seen from above; r_below is the
+  /// stack's reflectance from below, to add the next layer.
+  template <bool kPigment>
+  void stack(int layers, float out[3]) const {
+    float r[3] = {0.f, 0.f, 0.f}, r_below[3] = {0.f, 0.f, 0.f}, t[3] = {1.f, 1.f, 1.f};
+    auto add_below = [&](const Layer* l) {
+      // One division for the three channels' 1 / (1 - R1 R2).
+      const float q0 = 1.f - r_below[0] * l[0].r, q1 = 1.f - r_below[1] * l[1].r, q2 = 1.f - r_below[2] * l[2].r;
+      const float inv = 1.f / (q0 * q1 * q2);
+      const float d[3] = {q1 * q2 * inv, q0 * q2 * inv, q0 * q1 * inv};
+      for (int ch = 0; ch < 3; ++ch) {
+        r[ch] += t[ch] * t[ch] * l[ch].r * d[ch];
+        r_below[ch] = l[ch].r + l[ch].t * l[ch].t * r_below[ch] * d[ch];
+        t[ch] *= l[ch].t * d[ch];
+      }
+    };
+    for (int k = layers; k >= 1; --k) {  // shifted index: voxel k - 1
+      for (int half = 1; half >= -1; half -= 2) {
+        const int nb = k + half;  // the neighbouring layer this half leans to
+        const float o = 0.75f * occ_[k] + 0.25f * occ_[nb];
+        const int b = PaperOptics::bin(o);
+        bool mixed = false;
+        if constexpr (kPigment) {
+          Layer l[3];
+          for (int ch = 0; ch < 3; ++ch) {
+            const float pk = 0.75f * k_[3 * k + ch] + 0.25f * k_[3 * nb + ch];
+            const float ps = 0.75f * s_[3 * k + ch] + 0.25f * s_[3 * nb + ch];
+            if (pk > 0.f || ps > 0.f) mixed = true;
+            l[ch] = km_layer(0.5f * (po_.k[ch][b] + pk), 0.5f * (po_.s[b] + ps));
+          }
+          if (mixed) add_below(l);
+        }
+        if (!mixed && b > 0) add_below(po_.half_layer[b]);
+      }
+      if (t[0] < kOpaque && t[1] < kOpaque && t[2] < kOpaque) break;  // nothing below shows
+    }
+    out[0] = r[0], out[1] = r[1], out[2] = r[2];
+  }
+
+  const Canvas& c_;
+  const PaperOptics& po_;
+  const int depth_;
+  std::vector<float> occ_, k_, s_;
+};
 
 }  // namespace
 
@@ -117,7 +199,7 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   if (!std::isfinite(o.light_azimuth_deg)) throw InputError("--light-azimuth: must be finite");
   if (o.width < 0 || o.height < 0 || o.width > 32768 || o.height > 32768)
     throw InputError(fmt::format("--size: must be within 32768 x 32768, got {} x {}", o.width, o.height));
-  const int nx = c.size_x(), ny = c.size_y(), depth = c.paper_depth();
+  const int nx = c.size_x(), ny = c.size_y();
   const int width = o.width > 0 ? o.width : nx, height = o.height > 0 ? o.height : ny;
 
   // The sun: direction as in the add-on's framing.sun_direction.
@@ -134,8 +216,6 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   const std::uint16_t* h = c.height_data();
   const float tallest = nx && ny ? *std::max_element(h, h + std::size_t(nx) * ny) : 0.f;
   const int reach = std::min(64, static_cast<int>(std::ceil(c.size_z() / std::max(tan_el, 1e-3f))));
-  const float* pulp = c.pulp_data();
-  const float* talc = c.talc_data();
 
   // Relief shadows: a column whose top lies below the line to the sun over
   // the columns toward it gets only part of the sun. Step n toward the sun
@@ -203,26 +283,18 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   // walks memory in order), then box-filtered into the image.
   tbb::parallel_for(tbb::blocked_range<int>(0, width, 4), [&](const tbb::blocked_range<int>& cols) {
     std::vector<float> strip;
+    Reconstruction columns(c, optics);
     for (int px = cols.begin(); px < cols.end(); ++px) {
       const int i0 = static_cast<int>(std::floor(double(px) * nx / width));
       const int i1 = std::min(nx, std::max(i0 + 1, static_cast<int>(std::floor(double(px + 1) * nx / width))));
       const int wi = i1 - i0;
       strip.resize(std::size_t(wi) * ny * 3);
       for (int i = i0; i < i1; ++i)
-        for (int jt = 0; jt < ny; jt += Canvas::kTile) {
-          // Pigment lives in tiles: a run of columns without one is paper only.
-          const bool tile = c.pigment_column(i, jt).amount != nullptr;
-          for (int j = jt; j < std::min(ny, jt + Canvas::kTile); ++j) {
-            const std::size_t base = c.paper_index(i, j, 0);
-            float* out = strip.data() + (std::size_t(j) * wi + (i - i0)) * 3;
-            if (tile)
-              column_reflectance<true>(pulp + base, talc + base, depth, c.pigment_column(i, j), optics, out);
-            else
-              column_reflectance<false>(pulp + base, talc + base, depth, {}, optics, out);
-            const float light =
-                (sin_el * light_at(i, j) * slope_at(i, j) + PreviewLight::kAmbient) * exposure;
-            out[0] *= light, out[1] *= light, out[2] *= light;
-          }
+        for (int j = 0; j < ny; ++j) {
+          float* out = strip.data() + (std::size_t(j) * wi + (i - i0)) * 3;
+          columns.reflectance(i, j, out);
+          const float light = (sin_el * light_at(i, j) * slope_at(i, j) + PreviewLight::kAmbient) * exposure;
+          out[0] *= light, out[1] *= light, out[2] *= light;
         }
       // Box filter; scanline 0 is the far edge (y = max).
       for (int row = 0; row < height; ++row) {

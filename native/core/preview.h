@@ -4,13 +4,22 @@
 /// optics of the Cycles material (ARCHITECTURE 6), for instant feedback and for
 /// tests without Blender.
 ///
-/// Each column is a stack of Kubelka-Munk layers, one per voxel from the top
-/// down (ARCHITECTURE 5's layer and stacking formulas), over a black background
-/// (the dim world under the sheet): paper scatters with the paper look's
-/// transfer function of its occupancy (core/paper_looks.h: the same numbers
-/// as the Cycles group "Pencilvox Paper") and absorbs for the look's color;
+/// Each column is seen as Cycles reconstructs the volume (ARCHITECTURE 6):
+/// Cycles samples the grids trilinearly, so a column's footprint blends in
+/// its neighbours' paper and pigment, and pigment shares its voxel with the
+/// paper there. The preview averages four sub-columns at (+-1/4, +-1/4)
+/// voxel, each a stack of half-voxel Kubelka-Munk layers (ARCHITECTURE 5's
+/// layer and stacking formulas) at +-1/4 in z with trilinear values, over a
+/// black background (the dim world under the sheet). A sub-layer's K and S
+/// are the paper's plus the pigment's (Duncan's rule; Cycles adds the
+/// coefficients the same way): paper scatters with the paper look's transfer
+/// function of its occupancy (core/paper_looks.h: the same numbers as the
+/// Cycles group "Pencilvox Paper") and absorbs for the look's color;
 /// pigment adds K = pigment_k and S = pigment_s (one voxel is the unit
 /// thickness, as in the material: sigma_a = K / 2, sigma_s = 4/3 S).
+/// Layering pigment over the paper of its voxel instead, as this preview
+/// did before, showed a light stroke (its pigment sits in the paper's top
+/// solid voxel) at its full colour where Cycles shows a tint.
 /// Light is single scattering from the sun plus ambient: the column's
 /// reflectance is lit by the sun on the height field's slope, dimmed where
 /// relief along the sun's azimuth shades it, plus a sky term; the exposure
