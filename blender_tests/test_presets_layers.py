@@ -77,8 +77,7 @@ def test_layers_split_paper_and_pigment(standin):
     assert out.inputs["Volume"].links[0].from_node.name == shading.PIGMENT_NODE
     assert "Pencilvox Paper" in groups(ob) and "Pencilvox Pigment" in groups(pig)
     # The layers keep the canvas's look.
-    assert tuple(paper_mat.node_tree.nodes[shading.PAPER_NODE].inputs["Paper Color"]
-                 .default_value)[:3] == pytest.approx((0.45, 0.30, 0.17))
+    assert shading.paper_color(paper_mat) == pytest.approx((0.45, 0.30, 0.17))
     for name, vl in layers.items():
         assert vl.cycles.use_pass_volume_direct and vl.cycles.use_pass_volume_indirect
         state = {lc.collection.name: (lc.exclude, lc.holdout)

@@ -57,8 +57,14 @@ def test_material_has_the_documented_node_groups(addon, canvas):
     grids = sorted(_link_source(i)[0].attribute_name for i in add.inputs[:2])
     assert grids == ["pulp", "talc"]
     assert paper.inputs["Solid Threshold"].default_value == pytest.approx(info.solid_threshold)
-    assert tuple(paper.inputs["Paper Color"].default_value)[:3] == pytest.approx(
-        transfer.paper_preset("white"))
+    # The color reaches the group through the look's Cycles tint calibration.
+    curve, _ = _link_source(paper.inputs["Paper Color"])
+    assert curve.name == shading.PAPER_RESPONSE_NODE and curve.bl_idname == "ShaderNodeRGBCurve"
+    assert _link_source(curve.inputs["Color"])[0].name == shading.PAPER_COLOR_NODE
+    mat = ob.data.materials[0]
+    assert shading.paper_color(mat) == pytest.approx(transfer.paper_preset("white"))
+    pts = [tuple(p.location) for p in curve.mapping.curves[3].points]
+    assert pts == [pytest.approx(p, abs=1e-5) for p in transfer.tint_response_curve(transfer.paper_look("white"))]
     assert paper.inputs["Solid Density"].default_value == pytest.approx(transfer.SOLID_DENSITY)
     assert paper.inputs["Ramp Width"].default_value == pytest.approx(transfer.RAMP_WIDTH)
     inv, _ = _link_source(paper.inputs["Inverse Voxel Size"])
@@ -108,8 +114,7 @@ def test_groups_are_shared_and_rebuilt_when_stale(addon, canvas):
     pa = a.data.materials[0].node_tree.nodes["pv_paper"]
     pb = b.data.materials[0].node_tree.nodes["pv_paper"]
     assert pa.node_tree == pb.node_tree
-    assert tuple(pb.inputs["Paper Color"].default_value)[:3] == pytest.approx(
-        transfer.paper_preset("brown"))
+    assert shading.paper_color(b.data.materials[0]) == pytest.approx(transfer.paper_preset("brown"))
     # A group from an older add-on version is rebuilt in place, not duplicated.
     ng = bpy.data.node_groups["Pencilvox Paper"]
     ng["pencilvox_group_version"] = transfer.GROUP_VERSION - 1
@@ -140,5 +145,4 @@ def test_unknown_paper_color_is_an_error(addon, canvas):
         _import(canvas.path, paper="papyrus")
     # A custom RGB works.
     ob, _ = _import(canvas.path, paper=(0.5, 0.6, 0.7))
-    node = ob.data.materials[0].node_tree.nodes["pv_paper"]
-    assert tuple(node.inputs["Paper Color"].default_value)[:3] == pytest.approx((0.5, 0.6, 0.7))
+    assert shading.paper_color(ob.data.materials[0]) == pytest.approx((0.5, 0.6, 0.7))

@@ -9,7 +9,7 @@
 
 Options and defaults: data/render_options.json, the table `pencilvox render`
 reads too (it passes its options on as given, so the two cannot differ):
-8 samples, 16 volume bounces, a volume step
+8 samples, 64 volume bounces, a volume step
 rate from the image's voxels per pixel (framing.auto_step_rate: 2 for the
 pumpkin at 800 x 600), denoised with OpenImageDenoise (albedo + normal
 passes) where this Blender has it (scene_setup.oidn_available: 4.5 / 5.0),

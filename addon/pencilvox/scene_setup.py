@@ -34,13 +34,14 @@ WORLD_NAME = "Pencilvox World"
 # reflectances, like a calibrated scan.
 SHEET_IRRADIANCE = math.pi
 WORLD_COLOR = (0.02, 0.02, 0.02)
-# Multiple scattering in the paper needs many volume bounces: measured mean
-# sRGB of solver paper (small, seed 3; scan, 45 deg sun, core/transfer.py's
-# material) for 2/4/8/16/32/64 bounces: 0.70 / 0.79 / 0.87 / 0.93 / 0.95 /
-# 0.96.  Most paths leave the dense surface within a few bounces, so the
-# render time grows slowly with the limit (the volume step costs more, see
-# core/transfer.py).  16 is the default; batch_render has --volume-bounces.
-VOLUME_BOUNCES = 16
+# Multiple scattering in the paper needs many volume bounces: the mean linear
+# value of bare white paper (table1-1, scan, 32 samples) is 0.93 at 16
+# bounces, 1.19 at 64 and 1.19 at 256 before the tint calibration (which is
+# measured at the default: core/transfer.tint_response_curve).  16 bounces
+# left dense high-albedo strokes dark (a burnished yellow rendered olive).
+# Most paths leave the dense surface within a few bounces, so the render time
+# hardly grows with the limit.  The default is data/render_options.json's.
+VOLUME_BOUNCES = framing.VOLUME_BOUNCES
 
 
 # -- the drawing's layout --------------------------------------------------------
@@ -450,7 +451,7 @@ def setup_layers(scene, canvas_ob, passes=True):
     settings = {}
     if base is not None and base.node_tree and shading.PAPER_NODE in base.node_tree.nodes:
         node = base.node_tree.nodes[shading.PAPER_NODE]
-        settings = dict(paper=tuple(node.inputs["Paper Color"].default_value)[:3],
+        settings = dict(paper=shading.paper_color(base),
                         solid_threshold=node.inputs["Solid Threshold"].default_value,
                         paper_density=node.inputs["Solid Density"].default_value,
                         ramp_start=node.inputs["Ramp Start"].default_value,

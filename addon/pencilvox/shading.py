@@ -31,6 +31,8 @@ from .core import optics, transfer
 NODE_PREFIX = "pv_"
 PAPER_NODE = NODE_PREFIX + "paper"
 PIGMENT_NODE = NODE_PREFIX + "pigment"
+PAPER_COLOR_NODE = NODE_PREFIX + "paper_color"        # the paper's color (an RGB node)
+PAPER_RESPONSE_NODE = NODE_PREFIX + "paper_response"  # its Cycles calibration (RGB Curves)
 
 _SOCKET_TYPES = {"float": "NodeSocketFloat", "color": "NodeSocketColor",
                  "vector": "NodeSocketVector", "shader": "NodeSocketShader"}
@@ -293,7 +295,7 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
                           paper_density=None, pigment_strength=1.0,
                           anisotropy=transfer.ANISOTROPY, solid_threshold=None,
                           ramp_start=None, ramp_width=None, loose_density=None,
-                          has_pigment=True, has_paper=True):
+                          has_pigment=True, has_paper=True, calibrated=True):
     """A new material "<name> Pencilvox" for a canvas of voxel size ``voxel_size_m``.
 
     ``paper``: a look of transfer.PAPER_LOOKS (data/paper_looks.json: color and
@@ -302,7 +304,8 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     ``ramp_width``, ``loose_density``: None takes the look's value;
     ``solid_threshold``: the file's pencilvox_solid_threshold (None: 0.5);
     ``has_paper`` / ``has_pigment``: False leaves that part out (compositing
-    layers: scene_setup.setup_layers).
+    layers: scene_setup.setup_layers); ``calibrated=False`` feeds the color to
+    the tint as it is (scripts/calibrate-paper-looks.py measures that).
     """
     look = transfer.paper_look(paper if isinstance(paper, str) else transfer.DEFAULT_PAPER)
     paper_rgb = look.color if isinstance(paper, str) else tuple(float(c) for c in paper)
@@ -345,7 +348,7 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     g_paper = _group_node(nodes, paper_group(), PAPER_NODE, (-100, 150))
     gin = g_paper.inputs
     links.new(occ, gin["Occupancy"])
-    gin["Paper Color"].default_value = (*paper_rgb, 1.0)
+    _paper_color_nodes(nodes, links, paper_rgb, look if calibrated else None, gin["Paper Color"])
     gin["Solid Threshold"].default_value = threshold
     gin["Ramp Start"].default_value = float(ramp_start)
     gin["Ramp Width"].default_value = float(ramp_width)
@@ -377,6 +380,48 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
         raise ValueError("a canvas material needs the paper or the pigment")
     links.new(result, out.inputs["Volume"])
     return mat
+
+
+def _paper_color_nodes(nodes, links, rgb, look, socket):
+    """The paper's color (node PAPER_COLOR_NODE, what the artist edits)
+    through the look's Cycles tint calibration (PAPER_RESPONSE_NODE, an RGB
+    Curves node whose combined curve is transfer.tint_response_curve) into
+    ``socket``, the paper group's Paper Color."""
+    color = nodes.new("ShaderNodeRGB")
+    color.name = PAPER_COLOR_NODE
+    color.label = "Paper Color"
+    color.outputs[0].default_value = (*rgb, 1.0)
+    color.location = (-600, 400)
+    curve = nodes.new("ShaderNodeRGBCurve")
+    curve.name = PAPER_RESPONSE_NODE
+    curve.label = "Cycles tint calibration"
+    curve.location = (-380, 400)
+    points = transfer.tint_response_curve(look) if look is not None else [(0.0, 0.0), (1.0, 1.0)]
+    c = curve.mapping.curves[3]     # the combined (C) curve
+    while len(c.points) > 2:
+        c.points.remove(c.points[-1])
+    c.points[0].location = points[0]
+    c.points[1].location = points[-1]
+    for x, y in points[1:-1]:
+        c.points.new(x, y)
+    for pt in c.points:
+        pt.handle_type = 'VECTOR'   # piecewise linear, as transfer.cycles_tint_color
+    curve.mapping.update()
+    links.new(color.outputs[0], curve.inputs["Color"])
+    links.new(curve.outputs[0], socket)
+
+
+def paper_color(mat):
+    """The paper color of a canvas material (linear RGB); materials made
+    before the calibration hold it in the paper group's input."""
+    nodes = mat.node_tree.nodes
+    if PAPER_COLOR_NODE in nodes:
+        return tuple(nodes[PAPER_COLOR_NODE].outputs[0].default_value)[:3]
+    return tuple(nodes[PAPER_NODE].inputs["Paper Color"].default_value)[:3]
+
+
+def set_paper_color(mat, rgb):
+    mat.node_tree.nodes[PAPER_COLOR_NODE].outputs[0].default_value = (*[float(c) for c in rgb], 1.0)
 
 
 def build_pigment_material(name, voxel_size_m, strength=1.0):

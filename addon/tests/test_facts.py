@@ -82,9 +82,9 @@ def test_render_presets_and_defaults_are_the_file():
         assert framing.preset_sun_elevation(p["name"]) == p["sun_elevation_deg"]
         assert framing.preset_irradiance(p["name"]) == p["irradiance"]
     assert framing.DEFAULT_SUN_AZIMUTH_DEG == data["sun_azimuth_deg"]
-    # Pinned: the scan preset's sun (the preview's too), 8 samples, 16 bounces.
+    # Pinned: the scan preset's sun (the preview's too), 8 samples, 64 bounces.
     assert (framing.SCAN_SUN_ELEVATION_DEG, framing.DEFAULT_SUN_AZIMUTH_DEG) == (45.0, 135.0)
-    assert (framing.DEFAULT_SAMPLES, framing.VOLUME_BOUNCES) == (8, 16)
+    assert (framing.DEFAULT_SAMPLES, framing.VOLUME_BOUNCES) == (8, 64)
     choice_lists = [o for o in data["options"] if o.get("choices_from") == "paper_looks"]
     assert choice_lists and list(transfer.PAPER_LOOKS) == [l["name"] for l in _file("paper_looks")["looks"]]
 

@@ -84,3 +84,24 @@ def test_node_group_interfaces():
         assert s.description, s.name
         assert len(s.description) <= transfer.MAX_DESCRIPTION, s.name
         assert s.kind in ("float", "color", "vector")
+
+
+def test_tint_calibration_inverts_the_measured_response():
+    """Each look's curve maps a paper color to the tint that Cycles renders
+    as that color: it inverts data/paper_looks.json's cycles_response."""
+    for name, look in transfer.PAPER_LOOKS.items():
+        assert look.cycles_response, name
+        pts = transfer.tint_response_curve(look)
+        assert pts[0] == (0.0, 0.0) and pts[-1][0] == pytest.approx(1.0)
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        assert xs == sorted(xs) and ys == sorted(ys), name       # monotone
+        for tint, rendered in look.cycles_response:
+            if rendered < 1.0:
+                got = transfer.cycles_tint_color(look, (rendered,) * 3)[0]
+                assert got == pytest.approx(tint, abs=0.02), (name, tint, rendered, got)
+    # White paper needs a darker tint than its color (Cycles shows volumetric
+    # paper brighter from above than its R_inf); an uncalibrated look is the identity.
+    white = transfer.paper_look("white")
+    assert all(t < c - 0.1 for t, c in zip(transfer.cycles_tint_color(white, white.color), white.color))
+    bare = transfer.PaperLook("x", "x", "x", (0.5, 0.5, 0.5), 0.0, 0.2, 32.0, 0.3)
+    assert transfer.cycles_tint_color(bare, (0.3, 0.6, 0.9)) == pytest.approx((0.3, 0.6, 0.9))

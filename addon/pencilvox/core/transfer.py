@@ -57,9 +57,16 @@ at 10 degrees, and of examples/strokes_demo.json, scan):
   filtered): step 1 voxel: relief std 0.096, 1.0x time; 0.75: 0.104, 1.25x;
   0.5: 0.110, 1.85x.  0.75 keeps most of the relief at 2/3 of the cost of
   0.5 (``mat.cycles.volume_step_rate``; the scene's rate multiplies it).
-* Paper whiteness is limited by Cycles' volume bounces (the scattering is
-  conservative and needs many): bare white paper (small, seed 3) renders
-  0.93 sRGB in the scan preset at 16 bounces, 0.96 at 64 (scene_setup.py).
+* Paper whiteness needs many volume bounces (the scattering is nearly
+  conservative): bare white paper renders 0.93 linear in the scan preset at
+  16 bounces and 1.19 at 64 or 256 before the tint calibration below
+  (scene_setup.py); the default is 64.
+* The tint is calibrated (tint_response_curve): Cycles' volumetric paper,
+  seen from straight above, is brighter than the Kubelka-Munk R_inf of its
+  coefficients, so the material computes its tint from the color that
+  renders the look's own color, measured per look by
+  scripts/calibrate-paper-looks.py (data/paper_looks.json
+  "cycles_response").
 
 Paper looks (PAPER_LOOKS, from data/paper_looks.json, which the native
 preview compiles in: one definition for both).  Each is a whole transfer
@@ -104,6 +111,10 @@ class PaperLook:
     ramp_width: float
     solid_density: float
     loose_density: float
+    # Cycles' measured response of a thick bare stack in the scan preset:
+    # (tint color fed to the material, rendered linear value) pairs, one per
+    # channel and probe (scripts/calibrate-paper-looks.py); empty: none.
+    cycles_response: Tuple[Tuple[float, float], ...] = ()
 
 
 def _load_looks():
@@ -115,7 +126,8 @@ def _load_looks():
             color=tuple(float(c) for c in entry["color"]),
             ramp_start=float(entry["ramp_start"]), ramp_width=float(entry["ramp_width"]),
             solid_density=float(entry["solid_density"]),
-            loose_density=float(entry["loose_density"]))
+            loose_density=float(entry["loose_density"]),
+            cycles_response=tuple((float(a), float(b)) for a, b in entry.get("cycles_response", ())))
     return data, looks
 
 
@@ -153,6 +165,52 @@ def paper_preset(name: str) -> Tuple[float, float, float]:
     except KeyError:
         raise ValueError("unknown paper color %r (one of: %s)"
                          % (name, ", ".join(sorted(PAPER_PRESETS))))
+
+
+def tint_response_curve(look) -> List[Tuple[float, float]]:
+    """The Cycles tint calibration of a look as curve points (x, y): paper of
+    color x (the look's R_inf, what the preview shows) renders x when the
+    material's tint is computed from color y.
+
+    Why: seen from straight above, Cycles' volumetric paper is brighter than
+    the Kubelka-Munk R_inf of its coefficients (multiple scattering in a
+    medium leaves it preferentially along the normal: ~1.2x for white paper,
+    which would render 1.16 for its 0.92), and by a factor that falls with
+    absorption.  The measured response (look.cycles_response) is inverted
+    here, so both renderers show the look's own color on bare paper.  Without
+    a response the tint is the color itself (the identity).
+    """
+    pairs = sorted(set(look.cycles_response), key=lambda p: p[1])
+    if not pairs:
+        return [(0.0, 0.0), (1.0, 1.0)]
+    points = [(0.0, 0.0)]
+    for tint, rendered in pairs:      # monotone: a darker tint renders darker
+        if rendered > points[-1][0] and tint > points[-1][1]:
+            points.append((rendered, tint))
+    inside = [p for p in points if p[0] < 1.0]
+    if len(points) > len(inside):     # a probe renders brighter than 1: cut there
+        (x0, y0), (x1, y1) = inside[-1], points[len(inside)]
+        inside.append((1.0, y0 + (1.0 - x0) * (y1 - y0) / (x1 - x0)))
+    elif len(inside) > 1:             # brighter than any probe: extend the last slope
+        (x0, y0), (x1, y1) = inside[-2], inside[-1]
+        inside.append((1.0, min(1.0, y1 + (1.0 - x1) * (y1 - y0) / (x1 - x0))))
+    return inside
+
+
+def cycles_tint_color(look, rgb: Sequence[float]) -> Tuple[float, float, float]:
+    """The color the Cycles tint is computed from for paper of color ``rgb``
+    (piecewise linear in tint_response_curve, as the material's curve node)."""
+    pts = tint_response_curve(look)
+    out = []
+    for c in rgb:
+        c = min(max(float(c), 0.0), 1.0)
+        for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+            if c <= x1:
+                out.append(y0 + (c - x0) * (y1 - y0) / (x1 - x0) if x1 > x0 else y1)
+                break
+        else:
+            out.append(pts[-1][1])
+    return tuple(out)
 
 
 def smoothstep(x: float, lo: float, hi: float) -> float:
