@@ -47,7 +47,7 @@ struct PaperOptics {
   static constexpr int kBins = 1024;  // occupancy steps of 1/1023
   float s[kBins];
   float k[3][kBins];
-  Layer half_layer[kBins][3];
+  Layer layer[kBins][3], half_layer[kBins][3];
   PaperOptics(const PaperLook& look, float threshold) {
     const float ratio[3] = {km_ratio(look.color.r), km_ratio(look.color.g), km_ratio(look.color.b)};
     for (int n = 0; n < kBins; ++n) {
@@ -55,6 +55,7 @@ struct PaperOptics {
       s[n] = 0.75f * look.optical_depth(occupancy, threshold);  // S = 3/4 sigma_s
       for (int ch = 0; ch < 3; ++ch) {
         k[ch][n] = ratio[ch] * s[n];  // K / S of the look's color
+        layer[n][ch] = km_layer(k[ch][n], s[n]);
         half_layer[n][ch] = km_layer(0.5f * k[ch][n], 0.5f * s[n]);
       }
     }
@@ -80,8 +81,12 @@ class Reconstruction {
     occ_.resize(n), k_.resize(3 * n), s_.resize(3 * n);
   }
 
-  /// Linear RGB reflectance of column (i, j).
-  void reflectance(int i, int j, float out[3]) {
+  /// Linear RGB reflectance of column (i, j). `fine`: the mean of the four
+  /// sub-columns; otherwise one column of the footprint's mean values (the
+  /// trilinear interpolant averaged over the column: weights 1/8, 3/4, 1/8
+  /// per axis), for images with fewer pixels than columns, where the box
+  /// filter averages neighbouring columns anyway: four times cheaper.
+  void reflectance(int i, int j, bool fine, float out[3]) {
     int top = -1;  // highest layer with anything in the 3 x 3 neighbourhood
     bool pigment = false;
     for (int di = -1; di <= 1; ++di)
@@ -100,43 +105,59 @@ class Reconstruction {
     if (top < 0) return;
     // The layer above the top gets a quarter of it in its lower half.
     const int layers = std::min(top + 2, c_.size_z());
+    auto add = [&](const Tap* taps, int n, float share) {
+      gather(i, j, taps, n, layers, pigment);
+      float r[3];
+      if (pigment)
+        fine ? stack<true, true>(layers, r) : stack<true, false>(layers, r);
+      else
+        fine ? stack<false, true>(layers, r) : stack<false, false>(layers, r);
+      out[0] += share * r[0], out[1] += share * r[1], out[2] += share * r[2];
+    };
+    if (!fine) {
+      static constexpr float e = 1.f / 8, m = 3.f / 4;
+      static constexpr Tap mean[9] = {{0, 0, m * m},   {-1, 0, e * m}, {1, 0, e * m}, {0, -1, e * m}, {0, 1, e * m},
+                                      {-1, -1, e * e}, {1, -1, e * e}, {-1, 1, e * e}, {1, 1, e * e}};
+      add(mean, 9, 1.f);
+      return;
+    }
     for (int dx = -1; dx <= 1; dx += 2)
       for (int dy = -1; dy <= 1; dy += 2) {
-        gather(i, j, dx, dy, layers, pigment);
-        float r[3];
-        if (pigment)
-          stack<true>(layers, r);
-        else
-          stack<false>(layers, r);
-        out[0] += 0.25f * r[0], out[1] += 0.25f * r[1], out[2] += 0.25f * r[2];
+        const Tap sub[4] = {{0, 0, 9.f / 16}, {dx, 0, 3.f / 16}, {0, dy, 3.f / 16}, {dx, dy, 1.f / 16}};
+        add(sub, 4, 0.25f);
       }
   }
 
  private:
-  /// Bilinear values at (i + dx/4, j + dy/4) for layers [0, layers), into
+  /// A column (i + di, j + dj) and its weight in a blend.
+  struct Tap {
+    int di, dj;
+    float w;
+  };
+  /// The weighted sum of the taps' columns for layers [0, layers), into
   /// occ_, k_, s_ shifted by one (index 0 is the empty layer below the sheet).
-  void gather(int i, int j, int dx, int dy, int layers, bool pigment) {
+  void gather(int i, int j, const Tap* taps, int count, int layers, bool pigment) {
     std::fill(occ_.begin(), occ_.begin() + layers + 2, 0.f);
     if (pigment) {
       std::fill(k_.begin(), k_.begin() + 3 * (layers + 2), 0.f);
       std::fill(s_.begin(), s_.begin() + 3 * (layers + 2), 0.f);
     }
-    const int ci[4] = {i, i + dx, i, i + dx}, cj[4] = {j, j, j + dy, j + dy};
-    const float w[4] = {9.f / 16, 3.f / 16, 3.f / 16, 1.f / 16};
-    for (int n = 0; n < 4; ++n) {
-      if (!c_.contains(ci[n], cj[n])) continue;
-      const std::size_t base = c_.paper_index(ci[n], cj[n], 0);
+    for (int n = 0; n < count; ++n) {
+      const int ci = i + taps[n].di, cj = j + taps[n].dj;
+      const float w = taps[n].w;
+      if (!c_.contains(ci, cj)) continue;
+      const std::size_t base = c_.paper_index(ci, cj, 0);
       const float* pulp = c_.pulp_data() + base;
       const float* talc = c_.talc_data() + base;
-      for (int k = 0; k < std::min(depth_, layers); ++k) occ_[k + 1] += w[n] * (pulp[k] + talc[k]);
+      for (int k = 0; k < std::min(depth_, layers); ++k) occ_[k + 1] += w * (pulp[k] + talc[k]);
       if (!pigment) continue;
-      const Canvas::PigmentColumn p = c_.pigment_column(ci[n], cj[n]);
+      const Canvas::PigmentColumn p = c_.pigment_column(ci, cj);
       if (!p.amount) continue;
       for (int k = 0; k < std::min(p.size_z, layers); ++k) {
         if (p.amount[k] == 0.f) continue;
         for (int ch = 0; ch < 3; ++ch) {
-          k_[3 * (k + 1) + ch] += w[n] * p.k[3 * k + ch];
-          s_[3 * (k + 1) + ch] += w[n] * p.s[3 * k + ch];
+          k_[3 * (k + 1) + ch] += w * p.k[3 * k + ch];
+          s_[3 * (k + 1) + ch] += w * p.s[3 * k + ch];
         }
       }
     }
@@ -145,7 +166,7 @@ class Reconstruction {
   /// Kubelka-Munk stacking of the sub-layers from the top down (ARCHITECTURE
   /// 5): R = R1 + T1^2 R2 / (1 - R1 R2) seen from above; r_below is the
   /// stack's reflectance from below, to add the next layer.
-  template <bool kPigment>
+  template <bool kPigment, bool kHalves>
   void stack(int layers, float out[3]) const {
     float r[3] = {0.f, 0.f, 0.f}, r_below[3] = {0.f, 0.f, 0.f}, t[3] = {1.f, 1.f, 1.f};
     auto add_below = [&](const Layer* l) {
@@ -159,23 +180,34 @@ class Reconstruction {
         t[ch] *= l[ch].t * d[ch];
       }
     };
+    // kHalves: two half-voxel sub-layers per voxel at +-1/4 (3/4 own, 1/4
+    // the neighbour); else one layer of the voxel's mean (1/8, 3/4, 1/8).
+    constexpr int kSubs = kHalves ? 2 : 1;
+    constexpr float kThick = kHalves ? 0.5f : 1.f;
+    const Layer (*paper_layer)[3] = kHalves ? po_.half_layer : po_.layer;
+    auto blend = [](const float* v, int k, int sub, int stride) {
+      if (!kHalves) return 0.125f * v[stride * (k - 1)] + 0.75f * v[stride * k] + 0.125f * v[stride * (k + 1)];
+      return 0.75f * v[stride * k] + 0.25f * v[stride * (k + (sub == 0 ? 1 : -1))];
+    };
     for (int k = layers; k >= 1; --k) {  // shifted index: voxel k - 1
-      for (int half = 1; half >= -1; half -= 2) {
-        const int nb = k + half;  // the neighbouring layer this half leans to
-        const float o = 0.75f * occ_[k] + 0.25f * occ_[nb];
-        const int b = PaperOptics::bin(o);
+      for (int sub = 0; sub < kSubs; ++sub) {
+        const int b = PaperOptics::bin(blend(occ_.data(), k, sub, 1));
         bool mixed = false;
         if constexpr (kPigment) {
-          Layer l[3];
+          float pk[3], ps[3];
           for (int ch = 0; ch < 3; ++ch) {
-            const float pk = 0.75f * k_[3 * k + ch] + 0.25f * k_[3 * nb + ch];
-            const float ps = 0.75f * s_[3 * k + ch] + 0.25f * s_[3 * nb + ch];
-            if (pk > 0.f || ps > 0.f) mixed = true;
-            l[ch] = km_layer(0.5f * (po_.k[ch][b] + pk), 0.5f * (po_.s[b] + ps));
+            pk[ch] = blend(k_.data() + ch, k, sub, 3), ps[ch] = blend(s_.data() + ch, k, sub, 3);
+            mixed = mixed || pk[ch] > 0.f || ps[ch] > 0.f;
           }
-          if (mixed) add_below(l);
+          if (mixed) {
+            Layer l[3];
+            for (int ch = 0; ch < 3; ++ch)  // a channel already hidden needs no layer below it
+              l[ch] = t[ch] < kOpaque ? Layer{0.f, 0.f}
+                                      : km_layer(kThick * (po_.k[ch][b] + pk[ch]), kThick * (po_.s[b] + ps[ch]));
+            add_below(l);
+          }
         }
-        if (!mixed && b > 0) add_below(po_.half_layer[b]);
+        if (!mixed && b > 0) add_below(paper_layer[b]);
       }
       if (t[0] < kOpaque && t[1] < kOpaque && t[2] < kOpaque) break;  // nothing below shows
     }
@@ -284,6 +316,7 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
   tbb::parallel_for(tbb::blocked_range<int>(0, width, 4), [&](const tbb::blocked_range<int>& cols) {
     std::vector<float> strip;
     Reconstruction columns(c, optics);
+    const bool fine = width >= nx && height >= ny;  // a pixel per column or more
     for (int px = cols.begin(); px < cols.end(); ++px) {
       const int i0 = static_cast<int>(std::floor(double(px) * nx / width));
       const int i1 = std::min(nx, std::max(i0 + 1, static_cast<int>(std::floor(double(px + 1) * nx / width))));
@@ -292,7 +325,7 @@ PreviewImage render_preview(const Canvas& c, const PreviewOptions& o) {
       for (int i = i0; i < i1; ++i)
         for (int j = 0; j < ny; ++j) {
           float* out = strip.data() + (std::size_t(j) * wi + (i - i0)) * 3;
-          columns.reflectance(i, j, out);
+          columns.reflectance(i, j, fine, out);
           const float light = (sin_el * light_at(i, j) * slope_at(i, j) + PreviewLight::kAmbient) * exposure;
           out[0] *= light, out[1] *= light, out[2] *= light;
         }
