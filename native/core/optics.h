@@ -29,10 +29,15 @@ const NamedPigment* find_named_pigment(const std::string& name);
 float srgb_to_linear(float c);
 /// Scattering per unit amount given to pencils defined by an sRGB colour:
 /// only K / S follows from the colour; this sets how thick a layer must be
-/// to hide the paper. At 4 a voxel of pigment shows most of the colour, as a
-/// pencil pressed firmly does; the named pigments of Curtis et al. are
-/// watercolour films and hide far less.
-inline constexpr float kSrgbScattering = 4.f;
+/// to hide the paper. A light stroke lays about 0.1 to 0.3 of pigment per
+/// voxel; at 16 that hides the paper in every channel, so a light touch is a
+/// paler tint of the same hue through the paper it leaves bare, as with a
+/// real pencil's opaque, waxy pigment. At 4 a thin layer let the paper
+/// through in the channels the colour hardly absorbs: light blue turned sky
+/// blue, light yellow lemon (hue 19 and 17 degrees off the burnished swatch
+/// in Cycles). The named pigments of Curtis et al. are watercolour films and
+/// hide far less.
+inline constexpr float kSrgbScattering = 16.f;
 
 /// Inverts an sRGB colour on linear reflectance: S = kSrgbScattering per
 /// channel and K = S (1 - R)^2 / (2 R), R clamped to [0.001, 0.999] so K
