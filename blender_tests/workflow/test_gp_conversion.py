@@ -99,7 +99,8 @@ def test_water_and_eraser_layers(sheet):
     assert w == {"tool": "water", "width": 20.0, "thickness": 4.0, "water": 0.9, "pressure": 0.5,
                  "speed": 0.5, "kernel_length": 40.0, "points": [[10.0, 10.0, 0.4], [50.0, 10.0, 0.8]]}
     assert e["tool"] == "eraser" and e["axes"] == [6.0, 3.6] and e["softness"] == 0.8
-    assert e["pressure"] == pytest.approx(0.6) and e["points"] == [[20.0, 20.0], [30.0, 25.0]]
+    # each point keeps its pressure (the pats between take the pressure of their place)
+    assert e["pressure"] == pytest.approx(0.5) and e["points"] == [[20.0, 20.0, 0.5], [30.0, 25.0, 0.7]]
 
 
 def test_drawing_order_across_layers(sheet):
