@@ -103,6 +103,16 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
   else()
     message(WARNING "blender not found: blender_tests are not registered (run scripts/setup-debian.sh)")
   endif()
+  # Colour agreement of the native preview and Cycles on the swatch chart
+  # (scripts/colour-chart.py, examples/colour_chart; ARCHITECTURE 8b), in
+  # bpy 4.5 with OpenImageDenoise: a smaller chart and fewer samples than the
+  # documented figures, with the bounds it holds.
+  add_test(NAME colour_chart
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/colour-chart.py
+            --cli $<TARGET_FILE:pencilvox> --blender ${PROJECT_SOURCE_DIR}/.venvs/bpy-4.5/bin/python
+            --swatch 48 --samples 16 --work ${PROJECT_BINARY_DIR}/colour_chart_test
+            --hold mean=2,max=5,chosen=5,hue=12)
+  set_tests_properties(colour_chart PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
   # The same Blender tests in each Blender that PyPI ships as a Python module
   # (scripts/blenders/bpy-X.txt, installed into .venvs/bpy-X by
   # scripts/setup-blenders.sh), in background mode: blender_tests_bpy-4.5 ...

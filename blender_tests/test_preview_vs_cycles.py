@@ -8,20 +8,12 @@ calibrated exposure: a lit white stack shows its R_inf).  The red patch sheet
 per column; the mean sRGB of the paper-only regions and of the pigment patch
 must agree within TOLERANCE per channel.
 
-Why a tolerance and this one: Cycles is Monte Carlo (8 samples here: a
-region mean of ~2000 pixels has a noise of ~0.003) and solves the full
-radiative transfer with at most 16 volume bounces, which leaves bare white
-paper a little darker than its R_inf (0.90-0.93 sRGB for 0.96, see
-test_render.test_paper_renders_near_its_preset_color); the preview is a
-Kubelka-Munk column model with a shadow term.  Measured (preview - Cycles,
-sRGB; solver red patch, 8 samples, 2 busy cores):
-  white paper, paper region   (+0.035, +0.031, +0.020)
-  white paper, red patch      (-0.111, +0.057, +0.050)
-  brown paper, paper region   (-0.064, -0.049, -0.031)
-  brown paper, red patch      (-0.143, +0.031, +0.014)
-The red patch's red channel is the known residual: Cycles' radiative transfer
-lets more of the paper under a thin pigment layer through in the channel the
-pigment hardly absorbs than the Kubelka-Munk layers do.
+Why a tolerance and this one: this test runs in every Blender, 3.4's raw
+8-sample renders included, so it keeps a loose bound that catches a broken
+material or preview (a wrong look, orientation or a missing pigment); the
+colour agreement itself, CIEDE2000 per swatch against 64-sample denoised
+renders, is measured on the swatch chart (scripts/colour-chart.py, the ctest
+colour_chart, ARCHITECTURE 8b).
 """
 import os
 import subprocess

@@ -16,7 +16,8 @@ can) on each paper look, and prints per swatch:
   * the CIELCh hue of the light and medium swatches against the burnished one.
 Images and a JSON of every figure go to --work; renders there are reused
 when the canvas has not changed (delete the folder to start again).
-Exit status 1 when a target is missed (--check), so CI can hold them.
+Exit status 1 when a target is missed (--check) or a bound of --hold is
+passed (the ctest colour_chart holds what is reached), 77 without Blender.
 """
 import argparse
 import hashlib
@@ -35,7 +36,8 @@ sys.path.insert(0, os.path.join(REPO, "examples", "colour_chart"))
 import make_chart  # noqa: E402
 
 CENTRE = 0.5          # share of the swatch's edge measured, around its centre
-TARGETS = {"mean": 2.0, "max": 5.0, "chosen": 5.0, "hue": 12.0}
+TARGETS = {"mean": 2.0, "max": 5.0, "chosen": 5.0, "hue": 12.0, "pumpkin": 3.0}
+BLOCK = 8             # pixels per block edge on the pumpkin
 
 
 def srgb_to_linear(c):
@@ -102,6 +104,50 @@ def inputs_digest(cli, doc_path):
     return h.hexdigest()[:16]
 
 
+def pumpkin(args):
+    """The pumpkin (examples/pumpkin) previewed and rendered at 800 x 496:
+    CIEDE2000 between the two over its pigment, on blocks of BLOCK x BLOCK
+    pixels (their mean colours, averaged in linear RGB, so that Monte Carlo
+    noise does not count as a difference); a block counts as pigment when
+    every sheet column under it holds pigment."""
+    import pyopenvdb
+    doc = os.path.join(REPO, "examples", "pumpkin", "pumpkin.json")
+    vdb = os.path.join(args.work, "pumpkin.vdb")
+    run([args.cli, "-q", "draw", doc, "-o", vdb])
+    size = "800x496"
+    prev = os.path.join(args.work, "pumpkin_preview.png")
+    run([args.cli, "-q", "preview", vdb, "-o", prev, "--size", size])
+    cyc = os.path.join(args.work, "pumpkin_cycles_%s_s%d.png" % (inputs_digest(args.cli, doc), args.samples))
+    if not os.path.isfile(cyc):
+        run([args.cli, "-q", "render", vdb, "-o", cyc, "--samples", str(args.samples), "--resolution", size,
+             "--blender", args.blender])
+    grids, meta = pyopenvdb.readAll(vdb)  # (the whole file: the pumpkin is 10 layers)
+    grid = next(g for g in grids if g.name == "pigment")
+    nx, ny = int(meta["pencilvox_size_x"]), int(meta["pencilvox_size_y"])
+    dense = np.zeros((nx, ny, int(meta["pencilvox_size_z"])), dtype=np.float32)
+    grid.copyToArray(dense, ijk=(0, 0, 0))
+    columns = dense.sum(axis=2) > 0
+    p = srgb_to_linear(np.asarray(Image.open(prev).convert("RGB"), dtype=np.float64) / 255.0)
+    c = srgb_to_linear(np.asarray(Image.open(cyc).convert("RGB"), dtype=np.float64) / 255.0)
+    h, w = p.shape[:2]
+    des = []
+    for by in range(0, h - BLOCK + 1, BLOCK):
+        for bx in range(0, w - BLOCK + 1, BLOCK):
+            # the block's sheet columns (row 0 is the far edge, y max)
+            i0, i1 = bx * nx // w, (bx + BLOCK) * nx // w
+            j1, j0 = ny - by * ny // h, ny - (by + BLOCK) * ny // h
+            if not columns[i0:i1, j0:j1].all():
+                continue
+            a = linear_to_srgb(p[by:by + BLOCK, bx:bx + BLOCK].reshape(-1, 3).mean(axis=0))
+            b = linear_to_srgb(c[by:by + BLOCK, bx:bx + BLOCK].reshape(-1, 3).mean(axis=0))
+            des.append(de2000(a, b))
+    des = np.array(des)
+    print("pumpkin: preview vs Cycles CIEDE2000 over %d pigment blocks of %d x %d px: mean %.2f, "
+          "95th percentile %.2f, max %.2f (target: mean %.0f)"
+          % (len(des), BLOCK, BLOCK, des.mean(), np.percentile(des, 95), des.max(), TARGETS["pumpkin"]))
+    return float(des.mean())
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cli", default=os.path.join(REPO, "build", "native", "cli", "pencilvox"))
@@ -112,9 +158,19 @@ def main():
     ap.add_argument("--work", default=os.path.join(REPO, "build", "colour_chart"))
     ap.add_argument("--swatch", type=int, default=make_chart.SWATCH, help="columns per swatch edge")
     ap.add_argument("--render-arg", action="append", default=[], help="extra `pencilvox render` argument")
+    ap.add_argument("--pumpkin", action="store_true", help="measure the pumpkin instead of the chart")
     ap.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
+    ap.add_argument("--hold", default=None,
+                    help="exit 1 when a figure passes these bounds, e.g. mean=3,max=6,chosen=5,hue=15 "
+                         "(the test's, where a target is not met yet)")
     args = ap.parse_args()
+    if not os.path.exists(args.blender):
+        print("skipped: no Blender at %s (scripts/setup-blenders.sh makes .venvs/bpy-4.5)" % args.blender)
+        return 77
     os.makedirs(args.work, exist_ok=True)
+    if args.pumpkin:
+        mean = pumpkin(args)
+        return 1 if (args.check and mean > TARGETS["pumpkin"]) else 0
 
     doc, swatches = make_chart.build(swatch=args.swatch)
     sheet = doc["paper"]["size"]
@@ -167,10 +223,16 @@ def main():
     results["worst"] = worst
     with open(os.path.join(args.work, "colour_chart.json"), "w") as f:
         json.dump(results, f, indent=1)
-    missed = [k for k in TARGETS if worst[k] > TARGETS[k]]
+    missed = [k for k in worst if worst[k] > TARGETS[k]]
     print("worst: mean %.2f (target %.0f), max %.2f (%.0f), chosen %.2f (%.0f), hue %.1f deg (%.0f)%s"
           % (worst["mean"], TARGETS["mean"], worst["max"], TARGETS["max"], worst["chosen"], TARGETS["chosen"],
              worst["hue"], TARGETS["hue"], "; missed: " + ", ".join(missed) if missed else "; all met"))
+    if args.hold:
+        bounds = {k: float(v) for k, v in (item.split("=") for item in args.hold.split(","))}
+        broken = ["%s %.2f > %.2f" % (k, worst[k], b) for k, b in bounds.items() if worst[k] > b]
+        print("held bounds %s: %s" % (args.hold, "broken: " + ", ".join(broken) if broken else "held"))
+        if broken:
+            return 1
     return 1 if (args.check and missed) else 0
 
 
