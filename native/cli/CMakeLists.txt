@@ -2,6 +2,7 @@
 find_package(CLI11 REQUIRED)
 add_executable(pencilvox
   main.cpp
+  memory_guard.cpp
   cmd_draw.cpp
   cmd_info.cpp
   cmd_oda.cpp

@@ -7,6 +7,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/memory_guard.h"
 #include "cli/progress_bar.h"
 #include "core/composition.h"
 #include "core/document.h"
@@ -45,15 +46,22 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
     const Document doc = parse_document(read_text_file(opt->document));
     const auto start = std::chrono::steady_clock::now();
     Json report{{"document", opt->document}};
+    MemoryJob job;
+    job.export_pigment = !opt->pigment_output.empty();
     Drawing drawing = [&] {
       ProgressBar bar(global.quiet);
       if (opt->from.empty()) {
+        // Before any work: a job too big is refused, not killed half-way.
+        report["memory_estimate"] = estimate_json(guard_memory(doc, job, global));
         Drawing d = make_paper(doc, bar, global.max_memory_bytes());
         report["before"] = canvas_totals(d.canvas);
         report["operations"] = apply_operations(d, doc, bar);
         return d;
       }
       Drawing d = read_drawing_vdb(opt->from, global.max_memory_bytes());
+      job.make_paper = false;
+      job.existing = &d.canvas;
+      report["memory_estimate"] = estimate_json(guard_memory(doc, job, global));
       report["from"] = opt->from;
       report["before"] = canvas_totals(d.canvas);
       report["operations"] = continue_drawing(d, doc, bar);

@@ -9,6 +9,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/memory_guard.h"
 #include "cli/progress_bar.h"
 #include "core/composition.h"
 #include "core/document.h"
@@ -158,6 +159,9 @@ Runner add_info_command(CLI::App& app, GlobalOptions& global) {
         source["paper"]["size"] = {w, h};
       }
       const Document doc = parse_document_json(source);
+      MemoryJob job;
+      job.export_canvas = false;  // generated, not saved
+      guard_memory(doc, job, global);
       const Drawing d = [&] {
         ProgressBar bar(global.quiet || opt->json);
         return make_paper(doc, bar, global.max_memory_bytes());

@@ -7,6 +7,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/memory_guard.h"
 #include "core/paper_params.h"
 #include "cli/progress_bar.h"
 #include "core/document.h"
@@ -64,6 +65,7 @@ Runner add_paper_command(CLI::App& app, GlobalOptions& global) {
     if (opt->voxel_size_mm != 0) doc["paper"]["voxel_size_mm"] = opt->voxel_size_mm;
     const Document parsed = parse_document_json(doc);
     check_output_path(opt->output);
+    guard_memory(parsed, MemoryJob{}, global);
     const auto start = std::chrono::steady_clock::now();
     Drawing drawing = [&] {
       ProgressBar bar(global.quiet);

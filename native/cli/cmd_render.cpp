@@ -17,6 +17,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/memory_guard.h"
 #include "cli/progress_bar.h"
 #include "cli/table_options.h"
 #include "core/document.h"
@@ -110,6 +111,7 @@ Runner add_render_command(CLI::App& app, GlobalOptions& global) {
     std::string temporary;
     if (fs::path(opt->input).extension() != ".vdb") {
       const Document doc = parse_document(read_text_file(opt->input));
+      guard_memory(doc, MemoryJob{}, global);  // the drawing and its file; Blender's own memory is Blender's
       Drawing drawing = [&] {
         ProgressBar bar(global.quiet);
         return draw_document(doc, bar, global.max_memory_bytes());

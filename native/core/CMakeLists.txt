@@ -14,6 +14,7 @@ add_library(pencilvox_core STATIC
   drawing.cpp
   json_reader.cpp
   large_buffer.cpp
+  memory_estimate.cpp
   optics.cpp
   paper.cpp
   paper_looks.cpp

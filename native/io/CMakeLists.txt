@@ -10,6 +10,7 @@ add_library(pencilvox_io STATIC
   atomic_output.cpp
   canvas_file.cpp
   image_file.cpp
+  system_memory.cpp
   vdb_archive.cpp
 )
 target_link_libraries(pencilvox_io PUBLIC pencilvox_core PRIVATE OpenVDB::openvdb PkgConfig::OIIO)
