@@ -152,7 +152,7 @@ def prepare(context, document=None):
         raise BakeError("The drawing cannot be baked: %s" % exc)
     cache = cache_dir(scene, context)
     plan = dd.plan_bake(bake_job.baked_document(pv, cache), document)
-    max_gib = float(prefs.max_memory_gib) if prefs is not None else 16.0
+    max_gib = float(prefs.max_memory_gib) if prefs is not None else 0.0
     return bake_job.BakeJob(pv, plan, cache, max_gib, preview_paper=scene.pencilvox.paper), ledger
 
 

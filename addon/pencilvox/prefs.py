@@ -13,8 +13,9 @@ class PencilvoxPreferences(bpy.types.AddonPreferences):
         name="Cache folder", subtype='DIR_PATH', default="",
         description="Where baked canvases go (empty: a folder beside the .blend, <name>_pencilvox)")
     max_memory_gib: bpy.props.FloatProperty(
-        name="Memory limit (GiB)", min=0.01, soft_max=64.0, default=16.0,
-        description="A bake refuses a canvas that would need more")
+        name="Memory limit (GiB)", min=0.0, soft_max=64.0, default=0.0,
+        description="0: what the machine has free. Otherwise a ceiling as well: a bake refuses, before it starts, "
+                    "a drawing that would need more (the memory the machine has free is always one)")
 
     def draw(self, context):
         col = self.layout.column()

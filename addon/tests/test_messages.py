@@ -30,10 +30,12 @@ def test_errors_name_the_setting_as_the_sidebar_calls_it(tmp_path):
     job = bj.BakeJob(pv, dd.plan_bake(None, doc), str(tmp_path), max_memory_gib=1e-6)
     job.run()
     assert job.stage == "failed"
-    assert job.error.startswith("Paper: a 96 x 64 x 5 canvas needs "), job.error
-    assert job.error.endswith("(raise Memory limit in Preferences > Add-ons > Pencilvox, "
-                              "or make the sheet smaller)"), job.error
+    # The memory guard refuses before any work, in one line that names the preference.
+    assert job.error.startswith("This drawing needs about "), job.error
+    assert "more than the Memory limit of 1.0 KiB; " in job.error, job.error
+    assert job.error.endswith(dd.ADDON_MEMORY_ADVICE) and "\n" not in job.error, job.error
     assert "--max-memory" not in job.error
+    assert not os.path.exists(os.path.join(str(tmp_path), "canvas.vdb"))
     # The solver's own words, which the add-on rewrites: a change there shows here.
     with pytest.raises(ValueError, match=re.escape(dd.CLI_MEMORY_HINT)):
         pv.draw(dd.dumps(dd.paper_only(doc)), None, 1e-6)
@@ -57,3 +59,22 @@ def test_reading_the_cached_canvas_keeps_the_memory_limit(tmp_path):
     job.run()
     assert job.stage == "failed" and "(raise Memory limit in Preferences > Add-ons > Pencilvox" in job.error, \
         job.error
+
+
+def test_the_memory_the_machine_has_free_is_the_default_limit(tmp_path):
+    """With no limit of the user's (the default, 0) a bake that would add more
+    than the machine has free is refused before it starts, in panel words."""
+    free = pv.available_memory_gib()
+    if not free > 0:
+        pytest.skip("this system does not say how much memory is free")
+    assert pv.estimate_memory(dd.dumps(dd.build_document(PAPER, 3, PENCILS, _ops(1))))["peak"] < 64 << 20
+    huge = dd.build_document(dd.paper_dict("small", (32768, 32768), 255, 0.02), 3, PENCILS, _ops(1))
+    assert pv.estimate_memory(dd.dumps(huge))["paper"] > free * (1 << 30)
+    job = bj.BakeJob(pv, dd.plan_bake(None, huge), str(tmp_path))
+    job.run()
+    assert job.stage == "failed" and job.error.startswith("This drawing needs about "), job.error
+    assert "this machine has free" in job.error and "Memory limit of" not in job.error, job.error
+    assert os.listdir(str(tmp_path)) == []
+    ok = bj.BakeJob(pv, dd.plan_bake(None, dd.build_document(PAPER, 3, PENCILS, _ops(1))), str(tmp_path))
+    ok.run()
+    assert ok.error is None and ok.stage == "done", ok.error

@@ -276,7 +276,7 @@ std::string describe(const MemoryEstimate& e) {
   const bool big = e.peak() >= (std::size_t(1) << 30);
   auto part = [&](const char* name, std::size_t b) {
     return big ? fmt::format("{} {:.1f}", name, double(b) / double(1ull << 30))
-               : fmt::format("{} {:.0f} MiB", name, double(b) / double(1ull << 20));
+               : fmt::format("{} {:.1f} MiB", name, double(b) / double(1ull << 20));
   };
   std::string parts = part("paper", e.paper);
   if (e.pigment) parts += ", " + part("pigment", e.pigment);
@@ -285,7 +285,14 @@ std::string describe(const MemoryEstimate& e) {
   else if (phase == e.preview && e.preview) parts += ", " + part("preview", e.preview);
   else if (e.temporaries) parts += ", " + part("scratch", e.temporaries);
   if (e.process) parts += ", " + part("process", e.process);
-  return fmt::format("{} ({})", format_bytes(e.peak()), parts);
+  return fmt::format("{} at its peak ({})", short_bytes(e.peak()), parts);
+}
+
+std::string short_bytes(std::size_t bytes) {
+  if (bytes < (std::size_t(1) << 30)) return format_bytes(bytes);
+  std::string s = fmt::format("{:.1f}", double(bytes) / double(1ull << 30));
+  if (s.size() > 2 && s.compare(s.size() - 2, 2, ".0") == 0) s.resize(s.size() - 2);
+  return s + " GiB";
 }
 
 void refuse_over_limits(const MemoryEstimate& e, const MemoryLimits& limits) {
@@ -294,11 +301,10 @@ void refuse_over_limits(const MemoryEstimate& e, const MemoryLimits& limits) {
   const bool over_free = limits.available_bytes > 0 && e.job() > limits.available_bytes;
   if (!over_limit && !over_free) return;
   std::string what;
-  if (over_limit) what = fmt::format("{} {}", limits.limit_name, format_bytes(limits.max_bytes));
+  if (over_limit) what = fmt::format("{} {}", limits.limit_name, short_bytes(limits.max_bytes));
   if (over_free)
-    what += fmt::format("{}the {} this machine has free", what.empty() ? "" : " / ", format_bytes(limits.available_bytes));
-  throw InputError(fmt::format("this drawing needs about {} at its peak, more than {}; {}", describe(e), what,
-                               limits.advice));
+    what += fmt::format("{}the {} this machine has free", what.empty() ? "" : " / ", short_bytes(limits.available_bytes));
+  throw InputError(fmt::format("this drawing needs about {}, more than {}; {}", describe(e), what, limits.advice));
 }
 
 }  // namespace pencilvox

@@ -84,8 +84,11 @@ struct MemoryLimits {
 /// passes, when the job passes a limit.
 void refuse_over_limits(const MemoryEstimate& estimate, const MemoryLimits& limits);
 
-/// "23.1 GiB (paper 1.9, pigment 14.2, export 6.4)": the peak and its parts
-/// in GiB, for messages and reports.
+/// "23.1 GiB at its peak (paper 1.9, pigment 14.2, export 6.4)": the peak
+/// and its parts, for messages.
 std::string describe(const MemoryEstimate& estimate);
+
+/// "16 GiB", "20.3 GiB", "2.3 MiB": a size for messages.
+std::string short_bytes(std::size_t bytes);
 
 }  // namespace pencilvox

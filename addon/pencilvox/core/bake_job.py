@@ -103,11 +103,12 @@ def baked_document(pv, cache_dir):
 class BakeJob:
     """Carry out a BakePlan into ``cache_dir``; run() in a worker thread."""
 
-    def __init__(self, pv, plan, cache_dir, max_memory_gib=16.0, preview_paper=None):
+    def __init__(self, pv, plan, cache_dir, max_memory_gib=0.0, preview_paper=None):
         self.pv = pv
         self.plan = plan
         self.cache_dir = cache_dir
         self.canvas_path, self.pigment_path = canvas_paths(cache_dir)
+        # 0: no ceiling of the user's; the memory the machine has free always is one.
         self.max_memory_gib = float(max_memory_gib)
         self.progress = pv.Progress()
         self.stage = "waiting"
@@ -158,17 +159,27 @@ class BakeJob:
         return stage, 1.0 if self.finished else 0.0, stage
 
     # -- worker thread ------------------------------------------------------
+    def _check_memory(self, document, canvas, export_canvas):
+        """Before any work: ValueError, one line, when the bake would add more
+        than the Memory limit or than the machine has free."""
+        self.stage = "checking"
+        self.pv.check_memory(drawing_doc.dumps(document), canvas, self.max_memory_gib, export_canvas=export_canvas,
+                             export_pigment=True, preview=bool(self.preview_paper),
+                             limit_name=drawing_doc.ADDON_MEMORY_LIMIT_NAME, advice=drawing_doc.ADDON_MEMORY_ADVICE)
+
     def run(self):
         pv, plan = self.pv, self.plan
         t0 = time.monotonic()
         d = None
         try:
             os.makedirs(self.cache_dir, exist_ok=True)
+            canvas_limit = self.max_memory_gib if self.max_memory_gib > 0 else 1e9
             if plan.kind == "full":
                 forget_canvas(self.canvas_path)
+                self._check_memory(plan.document, None, True)
                 self.stage = "paper"
                 d = pv.draw(drawing_doc.dumps(drawing_doc.paper_only(plan.document)), self.progress,
-                            self.max_memory_gib)
+                            canvas_limit)
                 self.paper_rewritten = True
                 ops_doc = dict(plan.document)
                 ops_doc.pop("paper", None)   # the canvas has it; continue_drawing checks equality otherwise
@@ -180,7 +191,8 @@ class BakeJob:
                 _CANVASES.pop(os.path.abspath(self.canvas_path), None)   # modified in place: not valid until done
                 if d is None:
                     self.stage = "reading"
-                    d = pv.read_vdb(self.canvas_path, self.max_memory_gib)
+                    d = pv.read_vdb(self.canvas_path, canvas_limit)
+                self._check_memory(plan.document, d, not os.path.isfile(self.canvas_path))
                 self.stage = "strokes"
                 pv.continue_drawing(d, drawing_doc.dumps(plan.document), self.progress)
             else:
@@ -206,8 +218,11 @@ class BakeJob:
             self.cancelled = True
             self.stage = "cancelled"
         except Exception as exc:  # reported by the operator on the main thread
-            self.error = drawing_doc.in_panel_words(
+            text = drawing_doc.in_panel_words(
                 "%s: %s" % (type(exc).__name__, exc) if not isinstance(exc, ValueError) else str(exc))
+            if text.startswith("this drawing needs"):   # the memory guard's line, as a sentence
+                text = "T" + text[1:]
+            self.error = text
             self.stage = "failed"
         finally:
             self.seconds = time.monotonic() - t0

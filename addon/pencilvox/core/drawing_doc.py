@@ -263,6 +263,11 @@ PENCIL_DEFAULTS = {"hardness": 0.5, "binder": 0.5, "water_soluble": 0.0}
 # add-on's artist changes it in the sidebar or the preferences.
 CLI_MEMORY_HINT = "(raise it with --max-memory)"
 ADDON_MEMORY_HINT = "(raise Memory limit in Preferences > Add-ons > Pencilvox, or make the sheet smaller)"
+# The memory guard's words (core/memory_estimate.h): what a refused bake
+# says it passed and what to change, as the panel and the preferences say it.
+ADDON_MEMORY_LIMIT_NAME = "the Memory limit of"
+ADDON_MEMORY_ADVICE = ("use a larger Voxel size (Paper panel, mm), a smaller Size (Paper panel, voxels), "
+                       "or raise Memory limit in Preferences > Add-ons > Pencilvox")
 PANEL_NAMES = {"paper.voxel_size_mm": "Voxel size (Paper panel, mm)",
                "paper.size": "Size (Paper panel, voxels)",
                "paper.depth": "Depth (Paper panel)"}
