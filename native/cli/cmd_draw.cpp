@@ -52,7 +52,9 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
       ProgressBar bar(global.quiet);
       if (opt->from.empty()) {
         // Before any work: a job too big is refused, not killed half-way.
-        report["memory_estimate"] = estimate_json(guard_memory(doc, job, global));
+        const MemoryEstimate e = guard_memory(doc, job, global);
+        report["memory_estimate"] = estimate_json(e);
+        report["process_bytes"] = e.process;
         Drawing d = make_paper(doc, bar, global.max_memory_bytes());
         report["before"] = canvas_totals(d.canvas);
         report["operations"] = apply_operations(d, doc, bar);
@@ -61,7 +63,9 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
       Drawing d = read_drawing_vdb(opt->from, global.max_memory_bytes());
       job.make_paper = false;
       job.existing = &d.canvas;
-      report["memory_estimate"] = estimate_json(guard_memory(doc, job, global));
+      const MemoryEstimate e = guard_memory(doc, job, global);
+      report["memory_estimate"] = estimate_json(e);
+      report["process_bytes"] = e.process;
       report["from"] = opt->from;
       report["before"] = canvas_totals(d.canvas);
       report["operations"] = continue_drawing(d, doc, bar);

@@ -18,10 +18,12 @@ MemoryEstimate guard_memory(const Document& doc, const MemoryJob& job, const Glo
 }
 
 Json estimate_json(const MemoryEstimate& e) {
-  return Json{{"peak_bytes", e.peak()},       {"process_bytes", e.process},  {"paper_bytes", e.paper},
-              {"pigment_bytes", e.pigment},   {"temporaries_bytes", e.temporaries},
-              {"export_bytes", e.export_bytes}, {"preview_bytes", e.preview}, {"tiles", e.tiles},
-              {"size_z", e.size_z}, {"max_load", e.max_load}};
+  // What the job adds, not the process' resident size at the start, which is
+  // a measurement (report["process_bytes"]) and not the same from run to run.
+  return Json{{"job_bytes", e.job()},         {"paper_bytes", e.paper},     {"pigment_bytes", e.pigment},
+              {"temporaries_bytes", e.temporaries}, {"export_bytes", e.export_bytes},
+              {"preview_bytes", e.preview},   {"tiles", e.tiles},           {"size_z", e.size_z},
+              {"max_load", e.max_load}};
 }
 
 }  // namespace pencilvox::cli

@@ -20,7 +20,13 @@ namespace pencilvox {
 namespace {
 
 constexpr int kTile = Canvas::kTile;
-constexpr int kCell = 4;  ///< columns per edge of the cells that count strokes
+/// Columns per edge of the cells that count strokes: 4, or coarser (a
+/// divisor of the tile) on sheets where that would take over ~16 MB, so
+/// that estimating a huge sheet costs little memory itself.
+int cell_edge(std::size_t columns) {
+  constexpr std::size_t kMaxCells = std::size_t(4) << 20;
+  return columns / 16 <= kMaxCells ? 4 : columns / 64 <= kMaxCells ? 8 : 16;
+}
 constexpr std::size_t kPigmentChannels = 9;  ///< floats per pigment voxel (canvas.h Tile)
 
 // How high pigment stacks: the tallest column reaches paper_depth + kStackBase
@@ -134,10 +140,13 @@ MemoryEstimate estimate_memory(const Document& doc, const MemoryJob& job, std::s
                     static_cast<std::size_t>(std::max<std::int64_t>(0, doc.paper.talc.count)) * kBytesPerDisk;
   }
 
+  const int kCell = cell_edge(columns);
   Sheet s{shape.size_x, shape.size_y, shape.size_x / kTile + 1, shape.size_y / kTile + 1,
           shape.size_x / kCell + 1, shape.size_y / kCell + 1, {}, {}};
-  s.touched.assign(std::size_t(s.tiles_x) * s.tiles_y, 0);
-  s.load.assign(std::size_t(s.cells_x) * s.cells_y, 0.f);
+  if (!doc.operations.empty() || job.existing) {  // a blank sheet needs no map
+    s.touched.assign(std::size_t(s.tiles_x) * s.tiles_y, 0);
+    s.load.assign(std::size_t(s.cells_x) * s.cells_y, 0.f);
+  }
   std::size_t existing_tiles = 0;
   if (job.existing) {
     for (std::size_t slot : job.existing->pigment_tile_slots()) {
@@ -236,7 +245,7 @@ MemoryEstimate estimate_memory(const Document& doc, const MemoryJob& job, std::s
   for (const auto& [name, pencil] : doc.pencils) soluble = soluble || pencil.water_soluble > 0.0;
   const std::size_t paper_layers = ceil_div(depth, 8);
   std::vector<float> tile_load(s.touched.size(), 0.f);
-  for (int cy = 0; cy < s.cells_y; ++cy)
+  for (int cy = 0; cy < s.cells_y && !s.load.empty(); ++cy)
     for (int cx = 0; cx < s.cells_x; ++cx) {
       float& t = tile_load[std::size_t(cy * kCell / kTile) * s.tiles_x + std::size_t(cx * kCell / kTile)];
       t = std::max(t, s.load[std::size_t(cy) * s.cells_x + cx]);

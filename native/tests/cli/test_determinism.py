@@ -100,6 +100,7 @@ def test_the_reports_agree(drawn):
     reports = [json.loads((tmp / ("threads%d.json" % t)).read_text()) for t in THREADS]
     for r in reports:
         r.pop("seconds")
+        r.pop("process_bytes")  # resident size at the start: a measurement, like the time
     assert reports[1] == reports[0] and reports[2] == reports[0]
 
 

@@ -5,6 +5,7 @@ Writers write `<name>.tmp-<pid>` and rename it over the target. A process
 killed with SIGKILL cannot clean up: its temporary file stays behind (named
 by its pid), but the target is either the old file or the new one, whole.
 """
+import re
 import json
 import os
 import signal
@@ -115,13 +116,15 @@ def test_refused_run_leaves_the_previous_file_intact(previous):
 
 
 def test_max_memory_refuses_a_canvas_with_the_size_it_needs(cli, tmp_path):
-    # The small preset (256 x 192 x 6) needs 2.3 MiB; the limit is ~1 MiB.
-    r = run_cli("--max-memory", "0.001", "paper", "--preset", "small", "-o", tmp_path / "x.vdb")
-    assert r.returncode == 2, r
-    assert r.stderr_lines == ["pencilvox: paper: a 256 x 192 x 6 canvas needs 2.3 MiB, more than the limit of "
-                              "1.0 MiB (raise it with --max-memory)"], r
+    # The small preset (256 x 192 x 6): a paper of 2.3 MiB, its export, and the
+    # process itself (its libraries, ~130 MB) make a peak of some 160 MB.
+    r = run_cli("--max-memory", "0.1", "paper", "--preset", "small", "-o", tmp_path / "x.vdb")
+    assert r.returncode == 2 and len(r.stderr_lines) == 1, r
+    assert re.fullmatch(r"pencilvox: this drawing needs about 1\d\d\.\d MiB at its peak \(paper 2\.3 MiB, "
+                        r"export \d+\.\d MiB, process 1\d\d\.\d MiB\), more than --max-memory 102\.4 MiB; use a "
+                        r"larger voxel size, a smaller sheet, or raise --max-memory", r.stderr_lines[0]), r
     assert listing(tmp_path) == []
-    r = run_cli("--max-memory", "0.01", "paper", "--preset", "small", "-o", tmp_path / "x.vdb")
+    r = run_cli("--max-memory", "0.5", "paper", "--preset", "small", "-o", tmp_path / "x.vdb")
     assert r.returncode == 0, r
     assert listing(tmp_path) == ["x.vdb"]
 
