@@ -465,4 +465,10 @@ std::vector<GridSummary> list_grids(const std::string& path) {
   return out;
 }
 
+std::pair<std::size_t, std::size_t> vdb_leaf_bytes() {
+  const FloatGrid::TreeType::LeafNodeType f(Coord(0), 0.f, true);
+  const Vec3SGrid::TreeType::LeafNodeType v(Coord(0), openvdb::Vec3s(0.f), true);
+  return {static_cast<std::size_t>(f.memUsage()), static_cast<std::size_t>(v.memUsage())};
+}
+
 }  // namespace pencilvox

@@ -46,4 +46,8 @@ struct GridSummary {
 /// The grids of a file, without reading their voxels.
 std::vector<GridSummary> list_grids(const std::string& path);
 
+/// Bytes of one 8^3 leaf of a float and of a Vec3s grid as OpenVDB counts
+/// them (memUsage): what the memory estimate's kVdb*LeafBytes stand for.
+std::pair<std::size_t, std::size_t> vdb_leaf_bytes();
+
 }  // namespace pencilvox

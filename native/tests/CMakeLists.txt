@@ -8,6 +8,7 @@ add_executable(pencilvox_tests
   test_fixing.cpp
   test_watering.cpp
   test_hard_inputs.cpp
+  test_memory_estimate.cpp
   test_paper.cpp
   test_pencil.cpp
   test_preview.cpp

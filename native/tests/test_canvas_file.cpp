@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/paper_params.h"
+#include "core/memory_estimate.h"
 #include "io/canvas_file.h"
 #include "tests/paper_fixture.h"
 
@@ -175,3 +176,18 @@ TEST_F(CanvasFile, SmallestDocumentVoxelWritesAndSmallerIsRefusedByName) {
   }
   EXPECT_FALSE(fs::exists(path("small.vdb")));
 }
+
+namespace pencilvox {
+namespace {
+// The memory estimate counts the export's leaves with sizes of its own (the
+// core knows no OpenVDB): they must stay OpenVDB's, give or take the
+// allocator's overhead.
+TEST(VdbLeafSizes, AreTheMemoryEstimates) {
+  const auto [f, v] = vdb_leaf_bytes();
+  EXPECT_GE(kVdbFloatLeafBytes, f);
+  EXPECT_LE(kVdbFloatLeafBytes, f + 256);
+  EXPECT_GE(kVdbVec3LeafBytes, v);
+  EXPECT_LE(kVdbVec3LeafBytes, v + 256);
+}
+}  // namespace
+}  // namespace pencilvox
