@@ -3,7 +3,10 @@
 """Scaling runs: time and peak RSS of paper generation and of a pencil pass
 against sheet area, and of a pencil pass against stroke count
 (native/bench/bench_scaling.cpp). Each size runs in a process of its own, so
-each peak RSS is its own. Writes the figures to docs/scaling.json, the plot
+each peak RSS is its own. The `memory` series draws hatched documents
+(scripts/hatch_document.py) with `pencilvox draw` and prints the memory
+guard's estimate beside the measured peak and their ratio (the estimate's
+budget: within 25 %). Writes the figures to docs/scaling.json, the plot
 to docs/scaling.png, and prints them as a Markdown table. Times are wall
 times and CPU times of all threads (less inflated by other processes' load).
 
@@ -26,7 +29,40 @@ SERIES = {
     "paper": ("BM_ScalePaper", "paper table1-1, W x 3W/4 x 6"),
     "hatch": ("BM_ScaleHatch", "pencil pass hatching the whole sheet (width 8, every 12 rows)"),
     "strokes": ("BM_ScaleStrokes", "pencil pass, N random strokes of width 8 on 2048 x 1536 x 6"),
+    "memory": (None, "pencilvox draw of hatched documents (40 % of the sheet): estimated against measured peak"),
 }
+
+# (width, height, strokes, patches) of the memory series.
+MEMORY_RUNS = [(512, 384, 0, 1), (512, 384, 200, 4), (512, 384, 800, 4), (1024, 768, 250, 8), (1024, 768, 2000, 8),
+               (1536, 1024, 3000, 4), (2048, 1536, 0, 1), (2048, 1536, 500, 16), (2048, 1536, 4000, 16)]
+
+
+def run_memory(cli):
+    """Each run of MEMORY_RUNS in a process of its own: its peak RSS and the
+    estimate the draw report gives (what the process held at the start plus
+    what the job adds)."""
+    import tempfile
+    from hatch_document import hatch_document
+    from bench_common import run_measured
+    points = []
+    with tempfile.TemporaryDirectory() as tmp:
+        doc, out, rep = (os.path.join(tmp, n) for n in ("doc.json", "x.vdb", "r.json"))
+        for w, h, n, p in MEMORY_RUNS:
+            sys.stderr.write("bench-scaling.py: memory %dx%d, %d strokes ...\n" % (w, h, n))
+            with open(doc, "w") as f:
+                json.dump(hatch_document(w, h, n, p, 0.4), f)
+            r = run_measured([cli, "-q", "--max-memory", "1000", "draw", doc, "-o", out, "--report", rep])
+            if r["returncode"] != 0:
+                sys.exit("bench-scaling.py: %s" % r["output"])
+            with open(rep) as f:
+                report = json.load(f)
+            e = report["memory_estimate"]
+            est = (report["process_bytes"] + e["job_bytes"]) / 2.0 ** 20
+            points.append({"arg": w, "size": [w, h], "megapixels": w * h / 1e6, "strokes": n, "time_s": r["wall_s"],
+                           "cpu_s": r["cpu_s"], "peak_rss_mib": r["peak_rss_mib"], "estimate_mib": est,
+                           "ratio": est / r["peak_rss_mib"], "size_z": report["after"]["size"][2],
+                           "estimated_size_z": e["size_z"], "others_cores": r["others_cores"]})
+    return points
 
 
 def run_all(binary, series):
@@ -34,6 +70,9 @@ def run_all(binary, series):
     data = {"machine_before": machine_line(), "series": {}}
     for key in series:
         family, _ = SERIES[key]
+        if family is None:
+            data["series"][key] = run_memory(os.path.join(os.path.dirname(os.path.dirname(binary)), "cli", "pencilvox"))
+            continue
         points = []
         for name in names:
             m = re.match(re.escape(family) + r"/(\d+)\b", name)
@@ -57,6 +96,15 @@ def run_all(binary, series):
 def print_table(data):
     for key, points in data["series"].items():
         print("%s:\n" % SERIES[key][1])
+        if key == "memory":
+            print("| sheet | strokes | canvas height (estimated) | measured peak | estimate | ratio |")
+            print("|---|---|---|---|---|---|")
+            for p in points:
+                print("| %d x %d | %d | %d (%d) | %.0f MiB | %.0f MiB | %.2f |" % (
+                    p["size"][0], p["size"][1], p["strokes"], p["size_z"], p["estimated_size_z"],
+                    p["peak_rss_mib"], p["estimate_mib"], p["ratio"]))
+            print()
+            continue
         x_name = "strokes" if key == "strokes" else "sheet"
         print("| %s | megapixels | strokes | wall time | CPU time | peak RSS | other load (cores) |" % x_name)
         print("|---|---|---|---|---|---|---|")
@@ -119,7 +167,7 @@ def main():
     ap.add_argument("--build-dir", default=os.environ.get("BUILD_DIR", "build"))
     ap.add_argument("--json", default=os.path.join(ROOT, "docs/scaling.json"))
     ap.add_argument("--png", default=os.path.join(ROOT, "docs/scaling.png"))
-    ap.add_argument("--series", nargs="+", choices=sorted(SERIES), default=["paper", "hatch", "strokes"])
+    ap.add_argument("--series", nargs="+", choices=sorted(SERIES), default=["paper", "hatch", "strokes", "memory"])
     ap.add_argument("--replot", action="store_true", help="do not run; plot the JSON again")
     args = ap.parse_args()
     if args.replot:
