@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/document.h"
 #include "core/drawing.h"
 #include "core/error.h"
 #include "core/paper.h"

@@ -23,7 +23,10 @@
 #include <string>
 
 #include "core/canvas.h"
-#include "core/document.h"
+
+namespace pencilvox {
+struct Document;  // core/document.h: the estimate reads a parsed document, no JSON
+}
 
 namespace pencilvox {
 
