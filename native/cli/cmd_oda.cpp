@@ -35,7 +35,9 @@ Runner add_oda_command(CLI::App& app, GlobalOptions& global) {
       throw InputError(fmt::format("--radius: must be in (0, 1000], got {}", opt->radius));
     check_output_path(opt->output);
     if (!opt->height.empty()) check_output_path(opt->height);
-    const Drawing d = read_drawing_vdb(opt->file);
+    // The stored paper keeps every voxel's solid class (io/render_paper.h):
+    // heights, and so ODA, are exact without regenerating the paper.
+    const Drawing d = read_drawing_vdb(opt->file, kDefaultMaxMemoryBytes, PaperPrecision::Render);
     const Canvas& c = d.canvas;
     const OdaField field =
         compute_oda({c.height_data(), c.size_x(), c.size_y()}, {0, 0, c.size_x(), c.size_y()}, float(opt->radius));

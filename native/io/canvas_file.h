@@ -12,7 +12,8 @@
 
 namespace pencilvox {
 
-inline constexpr const char* kVdbFormat = "pencilvox.vdb/1";
+inline constexpr const char* kVdbFormat = "pencilvox.vdb/2";
+inline constexpr int kVdbFormatVersion = 2;  ///< files of format 1 .. this are read
 
 /// Writes every grid (compressed) and the metadata, atomically.
 void write_drawing_vdb(const Drawing& drawing, const std::string& path);
@@ -24,12 +25,21 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path);
 /// written once, stays (ARCHITECTURE 7).
 void write_pigment_vdb(const Drawing& drawing, const std::string& path);
 
-/// Reads a drawing back, exactly as written. Throws InputError naming the
+/// How exactly read_drawing_vdb must give the paper of a format 2 file,
+/// which stores it at render precision (io/render_paper.h).
+enum class PaperPrecision {
+  Exact,   ///< the paper regenerated from the document: the canvas as drawn (draw --from)
+  Render,  ///< the stored paper as pulp, talc 0: the same occupancy classes,
+           ///< heights and ODA, occupancy within 1/512 (previews); faster
+};
+
+/// Reads a drawing back, exactly as written (format 1 files always exactly). Throws InputError naming the
 /// file and the problem: not a VDB file, truncated, a newer format, a missing
 /// grid, a grid of the wrong type, voxels outside the canvas or values out
 /// of range, or a canvas needing more than `max_bytes` (checked before it
 /// is allocated: the sizes come from the file's metadata).
-Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes = kDefaultMaxMemoryBytes);
+Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes = kDefaultMaxMemoryBytes,
+                         PaperPrecision precision = PaperPrecision::Exact);
 
 /// Checks a canvas file as cheaply as it can be checked without its voxels:
 /// the file's structure (io/vdb_archive.h), its metadata (format, shape,

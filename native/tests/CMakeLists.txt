@@ -22,6 +22,8 @@ gtest_discover_tests(pencilvox_tests DISCOVERY_TIMEOUT 60)
 if(TARGET pencilvox_io)
   add_executable(pencilvox_io_tests test_canvas_file.cpp test_image_file.cpp)
   target_link_libraries(pencilvox_io_tests PRIVATE pencilvox_io GTest::gtest_main)
+  target_compile_definitions(pencilvox_io_tests PRIVATE PENCILVOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(pencilvox_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/native)
   gtest_discover_tests(pencilvox_io_tests DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -9,6 +9,8 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/document.h"
+#include "core/drawing.h"
 #include "core/paper_params.h"
 #include "io/canvas_file.h"
 #include "tests/paper_fixture.h"
@@ -85,15 +87,94 @@ TEST_F(CanvasFile, ListsEveryGridWithItsType) {
   write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
   std::map<std::string, std::string> types;
   for (const auto& g : list_grids(path("a.vdb"))) types[g.name] = g.type;
-  EXPECT_EQ(types.size(), 8u);
+  // Format 2: one render-precision paper grid, no pulp, talc or density.
+  EXPECT_EQ(types.size(), 6u);
+  EXPECT_EQ(types["paper"], "float");
   EXPECT_EQ(types["pigment_soluble"], "float");
   EXPECT_EQ(types["pigment_binder"], "float");
-  EXPECT_EQ(types["pulp"], "float");
-  EXPECT_EQ(types["talc"], "float");
   EXPECT_EQ(types["pigment"], "float");
-  EXPECT_EQ(types["density"], "float");
   EXPECT_EQ(types["pigment_k"], "vec3s");
   EXPECT_EQ(types["pigment_s"], "vec3s");
+}
+
+namespace {
+std::string source_data(const std::string& name) { return std::string(PENCILVOX_SOURCE_DIR) + "/native/tests/data/" + name; }
+
+void expect_same_canvas(const Canvas& a, const Canvas& b) {
+  ASSERT_EQ(a.size_x(), b.size_x());
+  ASSERT_EQ(a.size_y(), b.size_y());
+  ASSERT_EQ(a.size_z(), b.size_z());
+  const std::size_t bytes = a.paper_voxel_count() * sizeof(float);
+  EXPECT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.talc_data(), b.talc_data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
+  std::size_t voxels = 0, differ = 0;
+  a.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& p) {
+    const PigmentVoxel q = b.pigment(i, j, k);
+    ++voxels;
+    if (!(p.amount == q.amount && p.k == q.k && p.s == q.s && p.soluble == q.soluble && p.binder == q.binder)) ++differ;
+  });
+  EXPECT_GT(voxels, 0u);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(a.total_pigment(), b.total_pigment());
+}
+}  // namespace
+
+// A file of format 1 (every grid at full precision, with density), drawn by
+// the build before format 2 and kept in native/tests/data, still opens: to
+// the voxels of drawing its document now.
+TEST_F(CanvasFile, Format1FilesStillOpenToTheVoxelsOfTheirDocument) {
+  const Drawing old = read_drawing_vdb(source_data("format1_sheet.vdb"));
+  std::ifstream in(source_data("format1_sheet.json"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Document doc = parse_document(text);
+  const Drawing now = draw_document(doc);
+  EXPECT_EQ(old.applied_operations, doc.operations.size());
+  expect_same_canvas(now.canvas, old.canvas);
+  // Render precision changes nothing for a format 1 file, and it writes as format 2.
+  expect_same_canvas(now.canvas, read_drawing_vdb(source_data("format1_sheet.vdb"), kDefaultMaxMemoryBytes,
+                                                  PaperPrecision::Render).canvas);
+  write_drawing_vdb(old, path("v2.vdb"));
+  expect_same_canvas(now.canvas, read_drawing_vdb(path("v2.vdb")).canvas);
+}
+
+// Render precision: the stored paper in steps of 1/256, pulp only, with the
+// same solid voxels (so heights) as the exact canvas.
+TEST_F(CanvasFile, RenderPrecisionKeepsHeightsAndOccupancyWithinHalfAStep) {
+  std::ifstream in(source_data("format1_sheet.json"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Drawing d = draw_document(parse_document(text));
+  write_drawing_vdb(d, path("a.vdb"));
+  const Drawing r = read_drawing_vdb(path("a.vdb"), kDefaultMaxMemoryBytes, PaperPrecision::Render);
+  const Canvas &a = d.canvas, &b = r.canvas;
+  EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
+  double worst = 0;
+  std::size_t rounded = 0, classes_differ = 0;
+  for (int i = 0; i < a.size_x(); ++i)
+    for (int j = 0; j < a.size_y(); ++j)
+      for (int k = 0; k < a.paper_depth(); ++k) {
+        EXPECT_EQ(b.talc(i, j, k), 0.f);
+        const double diff = std::abs(double(a.pulp(i, j, k) + a.talc(i, j, k)) - b.pulp(i, j, k));
+        worst = std::max(worst, diff);
+        rounded += diff > 0;
+        classes_differ += a.solid(i, j, k) != b.solid(i, j, k);
+      }
+  EXPECT_EQ(classes_differ, 0u);
+  EXPECT_GT(rounded, 0u);  // it is not the exact paper
+  EXPECT_LE(worst, 1.0 / 256 + 1e-6);  // half a step, or a whole one where the class would flip
+}
+
+// The exact paper is the document's: a file whose stored paper is not what
+// the document makes (a changed generator, or a damaged document) cannot be
+// continued exactly, and says so; renderers still read it.
+TEST_F(CanvasFile, AnExactReadRefusesPaperThatItsDocumentDoesNotMake) {
+  Drawing d = drawing_with_pigment();
+  d.document["seed"] = d.document.value("seed", 1) + 1;
+  write_drawing_vdb(d, path("other-seed.vdb"));
+  EXPECT_NE(error_of(path("other-seed.vdb")).find("the paper this version makes from the file's document differs"),
+            std::string::npos)
+      << error_of(path("other-seed.vdb"));
+  EXPECT_NO_THROW(read_drawing_vdb(path("other-seed.vdb"), kDefaultMaxMemoryBytes, PaperPrecision::Render));
 }
 
 TEST_F(CanvasFile, WritesAtomicallyAndKeepsThePreviousFileOnFailure) {
