@@ -338,10 +338,15 @@ def build_canvas_material(name, voxel_size_m, paper=transfer.DEFAULT_PAPER,
     v_inv.outputs[0].default_value = inv_vs
     v_inv.location = (-400, 350)
 
-    a_pulp = _attribute(nodes, "pulp", (-600, 150))
-    a_talc = _attribute(nodes, "talc", (-600, -50))
-    occ = _math(nodes, links, 'ADD', (-380, 100), a_pulp.outputs["Fac"], a_talc.outputs["Fac"],
-                label="pulp + talc")
+    # Occupancy pulp + talc: the "paper" grid of format 2 files (already the
+    # sum, at render precision), or "pulp" + "talc" of format 1 files. A grid
+    # a file lacks reads 0 in Cycles, so one material renders both formats.
+    a_paper = _attribute(nodes, "paper", (-800, 250))
+    a_pulp = _attribute(nodes, "pulp", (-800, 50))
+    a_talc = _attribute(nodes, "talc", (-800, -150))
+    pulp_talc = _math(nodes, links, 'ADD', (-600, 100), a_pulp.outputs["Fac"], a_talc.outputs["Fac"],
+                      label="pulp + talc (format 1)")
+    occ = _math(nodes, links, 'ADD', (-380, 100), a_paper.outputs["Fac"], pulp_talc, label="paper occupancy")
     g_paper = _group_node(nodes, paper_group(), PAPER_NODE, (-100, 150))
     gin = g_paper.inputs
     links.new(occ, gin["Occupancy"])

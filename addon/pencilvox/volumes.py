@@ -190,7 +190,7 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
     try:
         _load_grids(vol, filepath)
         loaded = {g.name for g in vol.grids}
-        missing = [g for g in ci.PAPER_GRIDS if g not in loaded]
+        missing = ci.missing_paper_grids(loaded)
         if missing:
             raise VolumeLoadError("Blender sees no %s grid in %s" % (" / ".join(missing), filepath))
         store_info(vol, info)

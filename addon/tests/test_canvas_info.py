@@ -40,8 +40,8 @@ def test_fallback_to_transform():
 
 
 def test_newer_format_refused_foreign_refused():
-    with pytest.raises(CanvasFileError, match="pencilvox.vdb/2"):
-        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="pencilvox.vdb/2"), GRIDS)
+    with pytest.raises(CanvasFileError, match="pencilvox.vdb/3"):
+        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="pencilvox.vdb/3"), GRIDS)
     with pytest.raises(CanvasFileError, match="not a Pencilvox canvas"):
         ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="houdini"), GRIDS)
 
@@ -62,8 +62,19 @@ def test_no_metadata_no_grids():
 
 
 def test_missing_grids_listed():
+    # Neither format 2's paper grid nor format 1's pulp and talc: the paper is missing.
     info = ci.canvas_info_from_metadata("p.vdb", META, GRIDS[2:])
-    assert ci.missing_grids(info) == ["pulp", "talc"]
+    assert ci.missing_grids(info) == ["paper"]
+    assert ci.missing_paper_grids(["pulp", "pigment"]) == ["paper"]
+
+
+def test_format_2_paper_grid_is_enough():
+    meta = dict(META, pencilvox_format="pencilvox.vdb/2")
+    grids = [dict(GRIDS[0], name="paper")] + GRIDS[3:]
+    info = ci.canvas_info_from_metadata("p.vdb", meta, grids)
+    assert ci.missing_grids(info) == []
+    with pytest.raises(CanvasFileError, match="update Pencilvox"):
+        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="pencilvox.vdb/3"), grids)
 
 
 def test_read_file(tmp_path):

@@ -443,6 +443,12 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
   }
   Canvas& c = d->canvas;
 
+  // Every grid there, with its type, before any is read: the first missing
+  // one named in the order of the format's table (the paper first).
+  if (header.version == 1)
+    for (const auto& [name, type] : kFormat1Grids) find_grid(file, path, name, type);
+  else
+    for (const auto& [name, type] : kFormat2Grids) find_grid(file, path, name, type);
   const CoordBBox paper = paper_bbox(c);
   const CoordBBox whole(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.size_z() - 1));
   auto pigment = read_grid<FloatGrid>(file, path, kPigment, "float");

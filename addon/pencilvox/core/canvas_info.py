@@ -11,12 +11,13 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
 FORMAT_NAME = "pencilvox.vdb"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2   # 1: pulp, talc, density at full precision; 2: one render-precision paper grid
 FORMAT = "%s/%d" % (FORMAT_NAME, FORMAT_VERSION)
 
-PAPER_GRIDS = ("pulp", "talc")
+PAPER_GRIDS = ("paper",)             # format 2: pulp + talc in steps of 1/256
+FORMAT1_PAPER_GRIDS = ("pulp", "talc")
 PIGMENT_GRIDS = ("pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
-ALL_GRIDS = ("pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
+ALL_GRIDS = ("paper", "pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
 
 
 class CanvasFileError(Exception):
@@ -159,8 +160,19 @@ def canvas_info_from_metadata(path: str, file_meta: Dict, grid_metas: List[Dict]
     return info
 
 
-def missing_grids(info: CanvasInfo, required=PAPER_GRIDS) -> List[str]:
-    return [g for g in required if g not in info.grids]
+def missing_grids(info: CanvasInfo, required=None) -> List[str]:
+    """The paper grids ``info`` lacks (none when it has those of format 2 or of
+    format 1), or those of ``required``."""
+    return missing_paper_grids(info.grids) if required is None else [g for g in required if g not in info.grids]
+
+
+def missing_paper_grids(names) -> List[str]:
+    """Paper grids missing from the grid names ``names``: [] when the file has
+    format 2's ``paper`` or format 1's ``pulp`` and ``talc``."""
+    names = set(names)
+    if all(g in names for g in PAPER_GRIDS) or all(g in names for g in FORMAT1_PAPER_GRIDS):
+        return []
+    return [g for g in PAPER_GRIDS if g not in names]
 
 
 def read_canvas_info(path: str) -> CanvasInfo:

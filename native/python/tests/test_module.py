@@ -96,23 +96,21 @@ def test_pyopenvdb_reads_the_file_as_documented(small, tmp_path):
     pv.write_vdb(small, path)
     grids, meta = vdb.readAll(path)
     by_name = {g.name: g for g in grids}
-    assert set(by_name) == {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble",
-                            "pigment_binder"}
-    assert isinstance(by_name["pulp"], vdb.FloatGrid)
+    assert set(by_name) == {"paper", "pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder"}
+    assert isinstance(by_name["paper"], vdb.FloatGrid)
     assert isinstance(by_name["pigment_k"], vdb.Vec3SGrid)
-    assert meta["pencilvox_format"] == "pencilvox.vdb/1"
+    assert meta["pencilvox_format"] == "pencilvox.vdb/2"
     assert meta["pencilvox_size_x"] == 256 and meta["pencilvox_size_y"] == 192
     assert meta["pencilvox_paper_depth"] == 6
     assert json.loads(meta["pencilvox_document"])["paper"]["preset"] == "small"
     # Voxel size in metres, so Blender shows the sheet at its real size.
-    assert by_name["pulp"].transform.voxelSize()[0] == pytest.approx(0.02e-3)
-    # Index (i, j, k) is voxel (x, y, z).
+    assert by_name["paper"].transform.voxelSize()[0] == pytest.approx(0.02e-3)
+    # Index (i, j, k) is voxel (x, y, z); the paper is pulp + talc in steps of 1/256.
     dense = np.zeros((256, 192, 6), dtype=np.float32)
-    by_name["pulp"].copyToArray(dense, ijk=(0, 0, 0))
-    assert np.array_equal(dense, small.pulp)
-    density = np.zeros((256, 192, 6), dtype=np.float32)
-    by_name["density"].copyToArray(density, ijk=(0, 0, 0))
-    assert np.array_equal(density, small.pulp + small.talc)
+    by_name["paper"].copyToArray(dense, ijk=(0, 0, 0))
+    exact = small.pulp + small.talc
+    assert np.abs(dense - exact).max() <= 1 / 256
+    assert np.array_equal(dense * 256, np.round(dense * 256))
 
 
 def test_unreadable_files_raise_value_error(tmp_path):

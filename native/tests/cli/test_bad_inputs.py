@@ -348,10 +348,10 @@ def set_meta(**values):
     return with_pyopenvdb(change)
 
 
-def set_pulp(value):
+def set_paper(value):
     def change(grids, meta):
-        pulp = next(x for x in grids if x.name == "pulp")
-        pulp.getAccessor().setValueOn((3, 2, 1), value)
+        paper = next(x for x in grids if x.name == "paper")
+        paper.getAccessor().setValueOn((3, 2, 1), value)
         return grids, meta
     return with_pyopenvdb(change)
 
@@ -387,32 +387,32 @@ VDBS = [
     ("cut at half", cut(0.5), "truncated"),
     ("cut at 98 percent", cut(0.98), "truncated"),
     ("one byte short", lambda s, d: d.write_bytes(Path(s).read_bytes()[:-1]), "truncated"),
-    ("missing grid talc", drop("talc"), "missing grid 'talc'"),
+    ("missing grid paper", drop("paper"), "missing grid 'paper'"),
     ("missing grid pigment_s", drop("pigment_s"), "missing grid 'pigment_s'"),
-    ("pigment only file", pigment_only, "missing grid 'pulp'"),
-    ("pulp as a bool grid", retype("pulp", "BoolGrid"), "grid 'pulp' must be of type float, is bool"),
+    ("pigment only file", pigment_only, "missing grid 'paper'"),
+    ("paper as a bool grid", retype("paper", "BoolGrid"), "grid 'paper' must be of type float, is bool"),
     ("pigment_k as a float grid", retype("pigment_k", "FloatGrid"), "grid 'pigment_k' must be of type vec3s, is float"),
     ("pigment as a vector grid", retype("pigment", "Vec3SGrid"), "grid 'pigment' must be of type float, is vec3s"),
     ("no Pencilvox metadata", plain_pyopenvdb, "not a Pencilvox canvas"),
-    ("newer file format", set_meta(pencilvox_format="pencilvox.vdb/2"), "newer Pencilvox"),
+    ("newer file format", set_meta(pencilvox_format="pencilvox.vdb/3"), "newer Pencilvox"),
     ("unknown file format", set_meta(pencilvox_format="something/1"), "unknown format 'something/1'"),
     ("document not JSON", set_meta(pencilvox_document="{not json"), "metadata 'pencilvox_document'"),
     ("size claiming 32768 x 32768", set_meta(pencilvox_size_x=32768, pencilvox_size_y=32768),
      "a 32768 x 32768 x 6 canvas needs"),
     ("size zero", set_meta(pencilvox_size_x=0), "metadata 'pencilvox_size_x' must be in [1, 32768], got 0"),
     ("depth above height", set_meta(pencilvox_paper_depth=20), "pencilvox_size_z"),
-    ("pulp above one", set_pulp(2.0), "grid 'pulp' has values outside [0, 1]"),
-    ("pulp NaN", set_pulp(float("nan")), "grid 'pulp' has values outside [0, 1] or not finite"),
-    ("pulp infinite", set_pulp(float("inf")), "grid 'pulp' has values outside [0, 1] or not finite"),
-    ("pulp outside the canvas", with_pyopenvdb(lambda g, m: ([x for x in g if x.name != "pulp"] + [
-        _grid_with(g, "pulp", (100, 2, 1), 0.5)], m)), "grid 'pulp' has voxels in"),
+    ("paper above one", set_paper(2.0), "grid 'paper' has values outside [0, 1]"),
+    ("paper NaN", set_paper(float("nan")), "grid 'paper' has values outside [0, 1] or not finite"),
+    ("paper infinite", set_paper(float("inf")), "grid 'paper' has values outside [0, 1] or not finite"),
+    ("paper outside the canvas", with_pyopenvdb(lambda g, m: ([x for x in g if x.name != "paper"] + [
+        _grid_with(g, "paper", (100, 2, 1), 0.5)], m)), "grid 'paper' has voxels in"),
 ]
 
 
 # `draw --from` reads canvases with the same function as `info`: a few
 # representative cases check its side of the contract (nothing written).
-FROM = ["text file", "cut at half", "missing grid talc", "pigment only file", "pigment_k as a float grid",
-        "newer file format", "size claiming 32768 x 32768", "pulp NaN"]
+FROM = ["text file", "cut at half", "missing grid paper", "pigment only file", "pigment_k as a float grid",
+        "newer file format", "size claiming 32768 x 32768", "paper NaN"]
 
 
 @pytest.fixture(scope="module")
