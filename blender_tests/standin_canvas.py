@@ -12,6 +12,11 @@ talc disks in the space the pulp leaves free, like ARCHITECTURE 4.1 but far crud
 A short band of quinacridone-rose pigment lies on top so the pigment shader has
 something to show.  Needs only numpy and pyopenvdb (no bpy).
 
+The file is format 2 (one ``paper`` grid, pulp + talc in steps of 1/256 with
+each voxel's solid class kept, as native/io/render_paper.h) unless
+``file_format=1`` asks for format 1's ``pulp``, ``talc`` and ``density``, which
+readers still accept.
+
 Difference from the solver's files that pyopenvdb cannot avoid: Python floats
 become *double* metadata (the format says float); readers get a Python float
 either way.
@@ -24,7 +29,12 @@ import sys
 
 import numpy as np
 
-FORMAT = "pencilvox.vdb/1"
+FORMAT_NAME = "pencilvox.vdb"
+FORMAT_VERSION = 2
+FORMAT = "%s/%d" % (FORMAT_NAME, FORMAT_VERSION)
+RENDER_PAPER_STEPS = 256.0   # native/io/render_paper.h
+FORMAT_GRIDS = {1: ("pulp", "talc", "pigment", "density"), 2: ("paper", "pigment")}
+PIGMENT_DATA_GRIDS = ("pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
 QUINACRIDONE_ROSE_K = (0.22, 1.47, 0.57)
 QUINACRIDONE_ROSE_S = (0.05, 0.003, 0.03)
 
@@ -100,10 +110,27 @@ def km_from_srgb(hex_color, scattering=1.0):
     return (tuple(scattering * (1 - r) ** 2 / (2 * r) for r in lin), (scattering,) * 3)
 
 
+def render_paper(paper, pigment, threshold):
+    """Format 2's stored paper: ``paper`` (pulp + talc) rounded to 1/256, moved
+    one step back where the rounding would change the voxel's solid class
+    (paper + pigment >= threshold), as native/io/render_paper.h."""
+    paper = paper.astype(np.float32)
+    step = np.float32(1.0 / RENDER_PAPER_STEPS)
+    q = (np.round(paper * np.float32(RENDER_PAPER_STEPS)) * step).astype(np.float32)
+    solid = paper + pigment >= np.float32(threshold)
+    flipped = (q + pigment >= np.float32(threshold)) != solid
+    q[flipped & solid] += step
+    q[flipped & ~solid] -= step
+    return q
+
+
 def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3,
                 pigment=True, pigment_k=QUINACRIDONE_ROSE_K, pigment_s=QUINACRIDONE_ROSE_S,
-                band=None, solid_threshold=0.5):
+                band=None, solid_threshold=0.5, file_format=FORMAT_VERSION):
     """Return (grids dict of numpy arrays, metadata dict) for a stand-in canvas.
+
+    The arrays hold both formats' paper grids (``paper``; ``pulp``, ``talc``,
+    ``density``); the metadata names ``file_format``'s version.
 
     ``band``: (x0, x1, y0, y1) voxel bounds of the pigment patch (default: a
     band across the sheet at a third of its height).
@@ -144,7 +171,7 @@ def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3
         "operations": [],
     }
     metadata = {
-        "pencilvox_format": FORMAT,
+        "pencilvox_format": "%s/%d" % (FORMAT_NAME, file_format),
         "pencilvox_size_x": int(nx),
         "pencilvox_size_y": int(ny),
         "pencilvox_size_z": int(nz),
@@ -155,6 +182,7 @@ def make_canvas(size=(256, 192), depth=6, headroom=2, voxel_size_mm=0.02, seed=3
         "pencilvox_applied_operations": 0,
     }
     grids = {"pulp": pulp, "talc": talc, "pigment": amount, "density": density,
+             "paper": render_paper(pulp + talc, amount, solid_threshold),
              "pigment_k": pk.astype(np.float32), "pigment_s": ps.astype(np.float32),
              # A dry pencil with a medium binder: solubility 0, binder 0.5 per unit.
              "pigment_soluble": np.zeros_like(amount), "pigment_binder": (0.5 * amount).astype(np.float32)}
@@ -179,7 +207,8 @@ def write_canvas(path, **kwargs):
     vs_m = metadata["pencilvox_voxel_size_mm"] / 1000.0
     xform = vdb.createLinearTransform(voxelSize=vs_m)
     grids = []
-    for name in ("pulp", "talc", "pigment", "density", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder"):
+    version = kwargs.get("file_format", FORMAT_VERSION)
+    for name in FORMAT_GRIDS[version] + PIGMENT_DATA_GRIDS:
         arr = arrays[name]
         grid = vdb.Vec3SGrid() if arr.ndim == 4 else vdb.FloatGrid()
         tol = (0.0, 0.0, 0.0) if arr.ndim == 4 else 0.0
@@ -202,10 +231,12 @@ def main(argv=None):
     ap.add_argument("--depth", type=int, default=6)
     ap.add_argument("--voxel-size-mm", type=float, default=0.02)
     ap.add_argument("--no-pigment", action="store_true")
+    ap.add_argument("--format", type=int, choices=sorted(FORMAT_GRIDS), default=FORMAT_VERSION,
+                    help="file format version (1: pulp, talc, density)")
     a = ap.parse_args(argv)
     w, h = (int(v) for v in a.size.lower().split("x"))
     write_canvas(a.output, size=(w, h), depth=a.depth, voxel_size_mm=a.voxel_size_mm,
-                 seed=a.seed, pigment=not a.no_pigment)
+                 seed=a.seed, pigment=not a.no_pigment, file_format=a.format)
     print("wrote", a.output)
     return 0
 

@@ -8,7 +8,8 @@ import pytest
 import helpers  # noqa: F401  (makes pyopenvdb importable in bpy 4.5 / 5.0)
 import standin_canvas
 
-ALL_GRIDS = {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
+ALL_GRIDS = {"paper", "pigment", "pigment_k", "pigment_s"}       # format 2 (docs/FILE_FORMAT.md)
+FORMAT1_GRIDS = {"pulp", "talc", "pigment", "density", "pigment_k", "pigment_s"}
 
 
 def _read_meta(path):
@@ -61,11 +62,23 @@ def test_material_references_grids_and_scales_density(addon, canvas):
     mat = ob.data.materials[0]
     nodes = mat.node_tree.nodes
     attrs = {n.attribute_name for n in nodes if n.bl_idname == "ShaderNodeAttribute"}
-    assert {"pulp", "talc", "pigment_k", "pigment_s"} <= attrs
+    # paper (format 2) and pulp + talc (format 1): one material for both.
+    assert {"paper", "pulp", "talc", "pigment_k", "pigment_s"} <= attrs
     vs = ob.data["pencilvox_voxel_size_mm"] / 1000.0
     assert nodes["pv_inv_voxel_size"].outputs[0].default_value == pytest.approx(1.0 / vs, rel=1e-6)
     out = next(n for n in nodes if n.bl_idname == "ShaderNodeOutputMaterial")
     assert out.inputs["Volume"].is_linked and not out.inputs["Surface"].is_linked
+
+
+def test_format1_file_still_imports(addon, tmp_path):
+    """A format 1 file (pulp, talc, density) imports, and Blender loads the
+    grids its material reads in place of format 2's paper."""
+    path = str(tmp_path / "format1.vdb")
+    standin_canvas.write_canvas(path, size=(32, 24), seed=1, file_format=1)
+    assert _read_meta(path)["pencilvox_format"] == "pencilvox.vdb/1"
+    ob = _import(path)
+    names = {g.name for g in ob.data.grids}
+    assert FORMAT1_GRIDS <= names and "paper" not in names, names
 
 
 def test_volume_name_avoids_cycles_mesh_offset(addon, canvas):
@@ -127,27 +140,25 @@ def test_import_errors_are_reported(addon, tmp_path):
     with pytest.raises(CanvasFileError, match="no such file"):
         volumes.import_canvas(str(tmp_path / "missing.vdb"))
 
-    # A valid OpenVDB file that is not a canvas (no pulp / talc).
+    # A valid OpenVDB file that is not a canvas (no paper, nor pulp / talc).
     pyopenvdb = standin_canvas.openvdb_module()
     g = pyopenvdb.FloatGrid()
     g.name = "smoke"
     g.fill((0, 0, 0), (3, 3, 3), 1.0)
     foreign = str(tmp_path / "smoke.vdb")
     pyopenvdb.write(foreign, grids=[g])
-    with pytest.raises(CanvasFileError, match="pulp"):
+    with pytest.raises(CanvasFileError, match="paper"):
         volumes.import_canvas(foreign)
 
     # A newer format is refused, not misread.
     path = str(tmp_path / "future.vdb")
     arrays, meta = standin_canvas.make_canvas(size=(16, 16), depth=2, seed=1, pigment=False)
     g = pyopenvdb.FloatGrid()
-    g.name = "pulp"
-    g.copyFromArray(arrays["pulp"])
-    t = pyopenvdb.FloatGrid()
-    t.name = "talc"
-    meta["pencilvox_format"] = "pencilvox.vdb/2"
-    pyopenvdb.write(path, grids=[g, t], metadata=meta)
-    with pytest.raises(CanvasFileError, match="pencilvox.vdb/2"):
+    g.name = "paper"
+    g.copyFromArray(arrays["paper"])
+    meta["pencilvox_format"] = "pencilvox.vdb/3"
+    pyopenvdb.write(path, grids=[g], metadata=meta)
+    with pytest.raises(CanvasFileError, match="pencilvox.vdb/3"):
         volumes.import_canvas(path)
     assert _no_volumes_left()
 

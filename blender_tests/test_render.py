@@ -78,10 +78,10 @@ def _uniform_slab(path, size, depth, occupancy=0.55):
     vs = meta["pencilvox_voxel_size_mm"] / 1000.0
     xform = pyopenvdb.createLinearTransform(voxelSize=vs)
     grids = []
-    for name in ("pulp", "talc", "pigment", "density"):
+    for name in ("paper", "pigment"):      # format 2's grids (the metadata says /2)
         g = pyopenvdb.FloatGrid()
         g.name = name
-        if name in ("pulp", "density"):
+        if name == "paper":
             g.fill((0, 0, 0), (size[0] - 1, size[1] - 1, depth - 1), occupancy)
         g.transform = xform
         grids.append(g)

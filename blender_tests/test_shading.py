@@ -51,10 +51,15 @@ def test_material_has_the_documented_node_groups(addon, canvas):
             assert sock.description == spec.description
         assert ng["pencilvox_group_version"] == transfer.GROUP_VERSION
 
-    # Paper: occupancy = pulp + talc, threshold from the file, preset color, 1 / vs.
+    # Paper: occupancy = paper (format 2) + (pulp + talc) (format 1; a file has
+    # one or the other, a missing grid reads 0), threshold from the file,
+    # preset color, 1 / vs.
     add, _ = _link_source(paper.inputs["Occupancy"])
     assert add.bl_idname == "ShaderNodeMath" and add.operation == 'ADD'
-    grids = sorted(_link_source(i)[0].attribute_name for i in add.inputs[:2])
+    a_paper, pulp_talc = (_link_source(i)[0] for i in add.inputs[:2])
+    assert a_paper.bl_idname == "ShaderNodeAttribute" and a_paper.attribute_name == "paper"
+    assert pulp_talc.bl_idname == "ShaderNodeMath" and pulp_talc.operation == 'ADD'
+    grids = sorted(_link_source(i)[0].attribute_name for i in pulp_talc.inputs[:2])
     assert grids == ["pulp", "talc"]
     assert paper.inputs["Solid Threshold"].default_value == pytest.approx(info.solid_threshold)
     # The color reaches the group through the look's Cycles tint calibration.

@@ -40,9 +40,9 @@ def test_first_bake_makes_two_volumes(sheet, pv):
     assert "Baked all 3 strokes" in s.bake.status
     paper, pig = s.paper_object, s.pigment_object
     assert paper.type == 'VOLUME' and pig.type == 'VOLUME'
-    assert {"pulp", "talc"} <= {g.name for g in paper.data.grids}
+    assert "paper" in {g.name for g in paper.data.grids}      # canvas.vdb: format 2
     assert {"pigment_k", "pigment_s"} <= {g.name for g in pig.data.grids}
-    assert "pulp" not in {g.name for g in pig.data.grids}
+    assert not {"paper", "pulp"} & {g.name for g in pig.data.grids}
     assert paper.data.filepath.startswith("//") and pig.data.filepath.endswith("pigment.vdb")
     # beside the .blend
     cache = bpy.path.abspath(s.bake.cache_dir)
@@ -50,7 +50,8 @@ def test_first_bake_makes_two_volumes(sheet, pv):
     # materials: paper only / pigment only
     attrs = lambda ob: {n.attribute_name for n in ob.data.materials[0].node_tree.nodes
                         if n.bl_idname == "ShaderNodeAttribute"}
-    assert attrs(paper) == {"pulp", "talc"} and attrs(pig) == {"pigment_k", "pigment_s"}
+    # (pulp + talc: format 1 files, in the same material)
+    assert attrs(paper) == {"paper", "pulp", "talc"} and attrs(pig) == {"pigment_k", "pigment_s"}
     assert s.bake.baked_operations == 3
     # The sheet in the 3D view: a plane with the preview, not rendered.
     plane = bpy.data.objects["Pencilvox Sheet"]
