@@ -101,7 +101,9 @@ TEST_F(CanvasFile, ListsEveryGridWithItsType) {
 namespace {
 std::string source_data(const std::string& name) { return std::string(PENCILVOX_SOURCE_DIR) + "/native/tests/data/" + name; }
 
-void expect_same_canvas(const Canvas& a, const Canvas& b) {
+/// `optics`: compare K and S too; without, only where the pigment lies and
+/// how much (a pencil's optics may change between versions, its strokes not).
+void expect_same_canvas(const Canvas& a, const Canvas& b, bool optics = true) {
   ASSERT_EQ(a.size_x(), b.size_x());
   ASSERT_EQ(a.size_y(), b.size_y());
   ASSERT_EQ(a.size_z(), b.size_z());
@@ -113,7 +115,8 @@ void expect_same_canvas(const Canvas& a, const Canvas& b) {
   a.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& p) {
     const PigmentVoxel q = b.pigment(i, j, k);
     ++voxels;
-    if (!(p.amount == q.amount && p.k == q.k && p.s == q.s && p.soluble == q.soluble && p.binder == q.binder)) ++differ;
+    const bool same_optics = !optics || (p.k == q.k && p.s == q.s);
+    if (!(p.amount == q.amount && same_optics && p.soluble == q.soluble && p.binder == q.binder)) ++differ;
   });
   EXPECT_GT(voxels, 0u);
   EXPECT_EQ(differ, 0u);
@@ -123,7 +126,8 @@ void expect_same_canvas(const Canvas& a, const Canvas& b) {
 
 // A file of format 1 (every grid at full precision, with density), drawn by
 // the build before format 2 and kept in native/tests/data, still opens: to
-// the voxels of drawing its document now.
+// the voxels of drawing its document now, except the optics of its sRGB
+// pencils, which scatter 16 per unit amount since, not 4 (native/core/optics.h).
 TEST_F(CanvasFile, Format1FilesStillOpenToTheVoxelsOfTheirDocument) {
   const Drawing old = read_drawing_vdb(source_data("format1_sheet.vdb"));
   std::ifstream in(source_data("format1_sheet.json"));
@@ -131,12 +135,12 @@ TEST_F(CanvasFile, Format1FilesStillOpenToTheVoxelsOfTheirDocument) {
   const Document doc = parse_document(text);
   const Drawing now = draw_document(doc);
   EXPECT_EQ(old.applied_operations, doc.operations.size());
-  expect_same_canvas(now.canvas, old.canvas);
+  expect_same_canvas(now.canvas, old.canvas, /*optics=*/false);
   // Render precision changes nothing for a format 1 file, and it writes as format 2.
-  expect_same_canvas(now.canvas, read_drawing_vdb(source_data("format1_sheet.vdb"), kDefaultMaxMemoryBytes,
+  expect_same_canvas(old.canvas, read_drawing_vdb(source_data("format1_sheet.vdb"), kDefaultMaxMemoryBytes,
                                                   PaperPrecision::Render).canvas);
   write_drawing_vdb(old, path("v2.vdb"));
-  expect_same_canvas(now.canvas, read_drawing_vdb(path("v2.vdb")).canvas);
+  expect_same_canvas(old.canvas, read_drawing_vdb(path("v2.vdb")).canvas);
 }
 
 // Render precision: the stored paper in steps of 1/256, pulp only, with the

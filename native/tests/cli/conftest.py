@@ -32,34 +32,40 @@ class Run:
         return "exit %d, stdout %r, stderr %r" % (self.returncode, self.stdout[-500:], self.stderr[-2000:])
 
 
+# Runs argv[2:] as a child of this small process and writes the child's peak
+# RSS (KB) to argv[1]. Linux counts a child's memory before its exec in its
+# peak, and a child of pytest starts as a copy of pytest (hundreds of MB once
+# earlier tests have loaded canvases), so the CLI is started from here.
+_PEAK_WRAPPER = (
+    "import os, sys\n"
+    "pid = os.fork()\n"
+    "if pid == 0:\n"
+    "    os.execv(sys.argv[2], sys.argv[2:])\n"
+    "_, status, usage = os.wait4(pid, 0)\n"
+    "open(sys.argv[1], 'w').write(str(usage.ru_maxrss))\n"
+    "code = os.waitstatus_to_exitcode(status)\n"
+    "if code < 0:\n"
+    "    os.kill(os.getpid(), -code)  # die of the child's signal\n"
+    "sys.exit(code)\n")
+
+
 def run_cli(*args, cwd=None, timeout=60):
     """Runs pencilvox with `args`; returns its exit code, output and peak RSS (KB)."""
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
-        proc = subprocess.Popen([str(CLI), *map(str, args)], stdout=out, stderr=err, cwd=cwd)
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err, \
+            tempfile.NamedTemporaryFile("r", suffix=".rss") as rss:
+        proc = subprocess.Popen([sys.executable, "-c", _PEAK_WRAPPER, rss.name, str(CLI), *map(str, args)],
+                                stdout=out, stderr=err, cwd=cwd)
         try:
-            # wait4 gives this child's own rusage (peak RSS), which Popen.wait does not.
-            _, status, usage = _wait4(proc, timeout)
+            code = proc.wait(timeout)
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
             raise
         out.seek(0)
         err.seek(0)
-        return Run(os.waitstatus_to_exitcode(status), out.read().decode(errors="replace"),
-                   err.read().decode(errors="replace"), usage.ru_maxrss)
-
-
-def _wait4(proc, timeout):
-    import time
-    deadline = time.monotonic() + timeout
-    while True:
-        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-        if pid == proc.pid:
-            proc.returncode = os.waitstatus_to_exitcode(status)  # keep Popen from waiting again
-            return pid, status, usage
-        if time.monotonic() > deadline:
-            raise subprocess.TimeoutExpired(proc.args, timeout)
-        time.sleep(0.01)
+        peak = rss.read().strip()
+        return Run(code, out.read().decode(errors="replace"),
+                   err.read().decode(errors="replace"), int(peak) if peak else 0)
 
 
 def listing(folder):
