@@ -40,10 +40,9 @@ def _restored(op, xy, radius):
     """(width in voxels, pressure per point) of a converted stroke."""
     r_max = float(radius.max()) if len(radius) else 0.0
     if op is not None:
-        if op.get("tool") == "eraser":
-            width = 2.0 * float(op["axes"][0])
-            return width, [float(op["pressure"])] * len(xy)
-        width = float(op["width"])
+        # an eraser's width is its pat's long axis; its points carry their
+        # pressures as a pencil's do (older documents: the stroke's pressure)
+        width = 2.0 * float(op["axes"][0]) if op.get("tool") == "eraser" else float(op["width"])
         kept = [(p[0], p[1], p[2] if len(p) > 2 else float(op.get("pressure", 0.5)))
                 for p in op["points"]]
         # merged points (gp_strokes.MIN_STEP) take the pressure of the nearest kept one
