@@ -38,6 +38,7 @@ import make_chart  # noqa: E402
 CENTRE = 0.5          # share of the swatch's edge measured, around its centre
 TARGETS = {"mean": 2.0, "max": 5.0, "chosen": 5.0, "hue": 12.0, "pumpkin": 3.0}
 BLOCK = 8             # pixels per block edge on the pumpkin
+PIGMENT_SHARE = 0.7   # of a block's columns holding pigment, for it to count as pigment
 
 
 def srgb_to_linear(c):
@@ -109,7 +110,7 @@ def pumpkin(args):
     CIEDE2000 between the two over its pigment, on blocks of BLOCK x BLOCK
     pixels (their mean colours, averaged in linear RGB, so that Monte Carlo
     noise does not count as a difference); a block counts as pigment when
-    every sheet column under it holds pigment."""
+    PIGMENT_SHARE of the sheet columns under it hold pigment."""
     import pyopenvdb
     doc = os.path.join(REPO, "examples", "pumpkin", "pumpkin.json")
     vdb = os.path.join(args.work, "pumpkin.vdb")
@@ -117,10 +118,11 @@ def pumpkin(args):
     size = "800x496"
     prev = os.path.join(args.work, "pumpkin_preview.png")
     run([args.cli, "-q", "preview", vdb, "-o", prev, "--size", size])
-    cyc = os.path.join(args.work, "pumpkin_cycles_%s_s%d.png" % (inputs_digest(args.cli, doc), args.samples))
+    cyc = os.path.join(args.work, "pumpkin_cycles_%s_s%d%s.png" % (
+        inputs_digest(args.cli, doc), args.samples, "".join("_" + a.strip("-") for a in args.render_arg)))
     if not os.path.isfile(cyc):
         run([args.cli, "-q", "render", vdb, "-o", cyc, "--samples", str(args.samples), "--resolution", size,
-             "--blender", args.blender])
+             "--blender", args.blender] + args.render_arg)
     grids, meta = pyopenvdb.readAll(vdb)  # (the whole file: the pumpkin is 10 layers)
     grid = next(g for g in grids if g.name == "pigment")
     nx, ny = int(meta["pencilvox_size_x"]), int(meta["pencilvox_size_y"])
@@ -136,7 +138,7 @@ def pumpkin(args):
             # the block's sheet columns (row 0 is the far edge, y max)
             i0, i1 = bx * nx // w, (bx + BLOCK) * nx // w
             j1, j0 = ny - by * ny // h, ny - (by + BLOCK) * ny // h
-            if not columns[i0:i1, j0:j1].all():
+            if columns[i0:i1, j0:j1].mean() < PIGMENT_SHARE:
                 continue
             a = linear_to_srgb(p[by:by + BLOCK, bx:bx + BLOCK].reshape(-1, 3).mean(axis=0))
             b = linear_to_srgb(c[by:by + BLOCK, bx:bx + BLOCK].reshape(-1, 3).mean(axis=0))
