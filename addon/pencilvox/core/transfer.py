@@ -88,6 +88,8 @@ sigma_a, S = 3/4 sigma_s, one voxel as the unit thickness; optics.py).
 from dataclasses import dataclass
 from typing import Dict, List, Sequence, Tuple
 
+import numpy as np
+
 from . import facts, optics
 
 PAPER_GROUP = "Pencilvox Paper"
@@ -200,17 +202,8 @@ def tint_response_curve(look) -> List[Tuple[float, float]]:
 def cycles_tint_color(look, rgb: Sequence[float]) -> Tuple[float, float, float]:
     """The color the Cycles tint is computed from for paper of color ``rgb``
     (piecewise linear in tint_response_curve, as the material's curve node)."""
-    pts = tint_response_curve(look)
-    out = []
-    for c in rgb:
-        c = min(max(float(c), 0.0), 1.0)
-        for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
-            if c <= x1:
-                out.append(y0 + (c - x0) * (y1 - y0) / (x1 - x0) if x1 > x0 else y1)
-                break
-        else:
-            out.append(pts[-1][1])
-    return tuple(out)
+    xs, ys = zip(*tint_response_curve(look))
+    return tuple(float(v) for v in np.interp(np.clip(np.asarray(rgb, dtype=float), 0.0, 1.0), xs, ys))
 
 
 def smoothstep(x: float, lo: float, hi: float) -> float:
