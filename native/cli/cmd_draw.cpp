@@ -27,7 +27,8 @@ Json canvas_totals(const Canvas& c) {
   return Json{{"size", {c.size_x(), c.size_y(), c.size_z()}},
               {"paper_depth", c.paper_depth()},
               {"pigment_total", comp.pigment_total},
-              {"pigment_voxels", comp.pigment_voxels}};
+              {"pigment_voxels", comp.pigment_voxels},
+              {"pigment_bytes", c.pigment_bytes()}};
 }
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -48,29 +49,54 @@ std::size_t Canvas::estimate_bytes(const CanvasShape& s) {
 
 Canvas::Tile* Canvas::tile(int i, int j) const { return tiles_[tile_slot(i, j)].get(); }
 
-Canvas::Tile& Canvas::tile_for_write(int i, int j) {
+namespace {
+// Slack a window gets when it grows: stacks grow upward a layer at a time
+// (attach) and deposits in valleys reach a layer or two down, so a little
+// room each way saves re-laying a tile at nearly every new layer.
+constexpr int kGrowUp = 2, kGrowDown = 1;
+}  // namespace
+
+Canvas::Tile& Canvas::tile_for_write(int i, int j, int k) {
   auto& slot = tiles_[tile_slot(i, j)];
-  if (!slot) slot = std::make_unique<Tile>(size_z());
+  if (!slot) {
+    const int z0 = std::max(0, k - kGrowDown);
+    slot = std::make_unique<Tile>(z0, k + 1 + kGrowUp - z0);
+  } else if (!slot->holds(k)) {
+    const int z0 = k < slot->z0 ? std::max(0, k - kGrowDown) : slot->z0;
+    const int z1 = k >= slot->z_end() ? k + 1 + kGrowUp : slot->z_end();
+    auto bigger = std::make_unique<Tile>(z0, z1 - z0);
+    for (int li = 0; li < kTile; ++li)
+      for (int lj = 0; lj < kTile; ++lj) {
+        const std::size_t from = slot->index(li, lj, slot->z0), to = bigger->index(li, lj, slot->z0);
+        const std::size_t n = static_cast<std::size_t>(slot->layers);
+        std::copy_n(slot->amount.data() + from, n, bigger->amount.data() + to);
+        std::copy_n(slot->k.data() + 3 * from, 3 * n, bigger->k.data() + 3 * to);
+        std::copy_n(slot->s.data() + 3 * from, 3 * n, bigger->s.data() + 3 * to);
+        std::copy_n(slot->soluble.data() + from, n, bigger->soluble.data() + to);
+        std::copy_n(slot->binder.data() + from, n, bigger->binder.data() + to);
+      }
+    slot = std::move(bigger);
+  }
   return *slot;
 }
 
 PigmentVoxel Canvas::pigment(int i, int j, int k) const {
   const Tile* t = tile(i, j);
-  if (!t || k < 0 || k >= t->size_z) return {};
+  if (!t || !t->holds(k)) return {};
   return t->get(t->index(i % kTile, j % kTile, k));
 }
 
 Canvas::PigmentColumn Canvas::pigment_column(int i, int j) const {
   const Tile* t = tile(i, j);
   if (!t) return {};
-  const std::size_t n = t->index(i % kTile, j % kTile, 0);
+  const std::size_t n = t->index(i % kTile, j % kTile, t->z0);
   return {t->amount.data() + n, t->k.data() + 3 * n, t->s.data() + 3 * n,
-          t->soluble.data() + n, t->binder.data() + n, t->size_z};
+          t->soluble.data() + n, t->binder.data() + n, t->z0, t->z_end()};
 }
 
 void Canvas::add_pigment(int i, int j, int k, const PigmentVoxel& add) {
   if (k >= size_z()) ensure_size_z(k + 1);
-  Tile& t = tile_for_write(i, j);
+  Tile& t = tile_for_write(i, j, k);
   const std::size_t n = t.index(i % kTile, j % kTile, k);
   PigmentVoxel v = t.get(n);
   v += add;
@@ -79,27 +105,20 @@ void Canvas::add_pigment(int i, int j, int k, const PigmentVoxel& add) {
 
 void Canvas::set_pigment(int i, int j, int k, const PigmentVoxel& v) {
   if (k >= size_z()) ensure_size_z(k + 1);
-  Tile& t = tile_for_write(i, j);
-  t.put(t.index(i % kTile, j % kTile, k), v);
+  Tile* t = tile(i, j);
+  // Emptying a voxel no tile holds changes nothing: no tile for it.
+  if (v.amount == 0.f && v.soluble == 0.f && v.binder == 0.f && v.k == Rgb{} && v.s == Rgb{} && (!t || !t->holds(k)))
+    return;
+  Tile& w = tile_for_write(i, j, k);
+  w.put(w.index(i % kTile, j % kTile, k), v);
 }
 
 void Canvas::ensure_size_z(int nz) {
   if (nz <= size_z()) return;
   if (nz > kMaxSizeZ)
     throw InputError(fmt::format("canvas would grow to {} layers, more than the {} supported", nz, kMaxSizeZ));
-  // Grow in steps so a stack of deposits does not re-layout every tile each time.
-  const int grown = std::min(kMaxSizeZ, std::max(nz, size_z() + std::max(4, size_z() / 4)));
-  for (auto& slot : tiles_) {
-    if (!slot) continue;
-    auto bigger = std::make_unique<Tile>(grown);
-    for (int li = 0; li < kTile; ++li)
-      for (int lj = 0; lj < kTile; ++lj)
-        for (int kk = 0; kk < slot->size_z; ++kk) {
-          bigger->put(bigger->index(li, lj, kk), slot->get(slot->index(li, lj, kk)));
-        }
-    slot = std::move(bigger);
-  }
-  shape_.size_z = grown;
+  // Grown in steps, as files record it (pencilvox_size_z); tiles hold their own windows.
+  shape_.size_z = std::min(kMaxSizeZ, std::max(nz, size_z() + std::max(4, size_z() / 4)));
 }
 
 double Canvas::total_pigment() const {
@@ -115,6 +134,13 @@ std::vector<std::size_t> Canvas::pigment_tile_slots() const {
   for (std::size_t n = 0; n < tiles_.size(); ++n)
     if (tiles_[n]) slots.push_back(n);
   return slots;
+}
+
+std::size_t Canvas::pigment_bytes() const {
+  std::size_t bytes = 0;
+  for (const auto& t : tiles_)
+    if (t) bytes += sizeof(Tile) + Tile::kChannels * sizeof(float) * t->amount.size();
+  return bytes;
 }
 
 std::size_t Canvas::allocated_tiles() const {
@@ -148,9 +174,9 @@ void Canvas::update_height(int i, int j) {
         break;
       }
   } else {
-    const float* amount = t->amount.data() + t->index(i % kTile, j % kTile, 0);
-    for (int k = t->size_z - 1; k >= 0; --k) {
-      const float o = amount[k] + (k < paper_depth() ? pulp[k] + talc[k] : 0.f);
+    const float* amount = t->amount.data() + t->index(i % kTile, j % kTile, t->z0);
+    for (int k = std::max(t->z_end(), paper_depth()) - 1; k >= 0; --k) {
+      const float o = (t->holds(k) ? amount[k - t->z0] : 0.f) + (k < paper_depth() ? pulp[k] + talc[k] : 0.f);
       if (o >= threshold) {
         h = k + 1;
         break;

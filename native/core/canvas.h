@@ -8,7 +8,11 @@
 /// stored column by column, x slowest and z fastest: index (i*ny + j)*depth + k.
 /// That is OpenVDB's Dense LayoutZYX and a C-ordered numpy array [x, y, z],
 /// so both views need no copy. Pigment lives only where something was drawn,
-/// in tiles of kTile x kTile columns over the whole height of the canvas.
+/// in tiles of kTile x kTile columns, each over only the layers its pigment
+/// spans (a window that grows as pigment reaches past it): pigment sits in a
+/// few layers near the surface (on hatched table1-1 paper 1.8 voxels per
+/// drawn column, a tile's window 4.7 layers), so memory grows with what is
+/// drawn, not with the sheet or with the tallest stack anywhere on it.
 #pragma once
 
 #include <array>
@@ -100,23 +104,28 @@ class Canvas {
 
   // ---- pigment (sparse tiles) ----------------------------------------------
   PigmentVoxel pigment(int i, int j, int k) const;
-  /// One column's pigment as contiguous arrays (amount[k], k[3k + c], s[3k + c],
-  /// soluble[k], binder[k]), or all null when nothing was ever drawn there.
-  /// Valid until the canvas grows.
+  /// One column's pigment over its tile's window of layers [z_begin, z_end),
+  /// as contiguous arrays indexed from z_begin (amount[k - z_begin],
+  /// k[3 (k - z_begin) + c], ...), or all null when nothing was ever drawn
+  /// in its tile. Outside the window there is no pigment. Valid until the
+  /// next write to the tile.
   struct PigmentColumn {
     const float* amount = nullptr;
     const float* k = nullptr;
     const float* s = nullptr;
     const float* soluble = nullptr;
     const float* binder = nullptr;
-    int size_z = 0;
+    int z_begin = 0, z_end = 0;
+    /// The amount at layer k, 0 outside the window.
+    float amount_at(int layer) const { return layer >= z_begin && layer < z_end ? amount[layer - z_begin] : 0.f; }
   };
   PigmentColumn pigment_column(int i, int j) const;
   /// Adds to one voxel's pigment. The caller keeps occupancy <= 1.
   void add_pigment(int i, int j, int k, const PigmentVoxel& add);
   /// Replaces one voxel's pigment.
   void set_pigment(int i, int j, int k, const PigmentVoxel& value);
-  /// Grows the canvas in z (never shrinks); pigment above is air.
+  /// Grows the canvas in z (never shrinks); pigment above is air. Tiles
+  /// keep their own windows: growing the canvas moves no pigment.
   void ensure_size_z(int size_z);
   /// Visits every allocated pigment voxel with a non-zero amount, tile by tile
   /// in a fixed order: f(i, j, k, const PigmentVoxel&).
@@ -133,6 +142,8 @@ class Canvas {
   /// Sum of all pigment amounts, accumulated in double in a fixed order.
   double total_pigment() const;
   std::size_t allocated_tiles() const;
+  /// Bytes the pigment tiles hold (their windows' voxels).
+  std::size_t pigment_bytes() const;
 
   // ---- occupancy and the height field --------------------------------------
   float occupancy(int i, int j, int k) const;
@@ -148,7 +159,8 @@ class Canvas {
  private:
   struct Tile;
   Tile* tile(int i, int j) const;
-  Tile& tile_for_write(int i, int j);
+  /// The tile of column (i, j), made or its window grown to hold layer k.
+  Tile& tile_for_write(int i, int j, int k);
   std::size_t tile_slot(int i, int j) const {
     return static_cast<std::size_t>(j / kTile) * tiles_x_ + i / kTile;
   }
@@ -160,17 +172,20 @@ class Canvas {
   std::vector<std::unique_ptr<Tile>> tiles_;
 };
 
-/// Tile storage: columns in x-major order (like the paper), z fastest; K and S
-/// interleaved RGB per voxel.
+/// Tile storage over the layers [z0, z0 + layers): columns in x-major order
+/// (like the paper), z fastest; K and S interleaved RGB per voxel.
 struct Canvas::Tile {
-  int size_z = 0;
-  std::vector<float> amount;           ///< kTile * kTile * size_z
-  std::vector<float> k, s;             ///< 3 * kTile * kTile * size_z
-  std::vector<float> soluble, binder;  ///< kTile * kTile * size_z
-  explicit Tile(int nz)
-      : size_z(nz), amount(std::size_t(kTile) * kTile * nz, 0.f),
+  static constexpr std::size_t kChannels = 9;  ///< floats per voxel: amount, K, S, soluble, binder
+  int z0 = 0, layers = 0;
+  std::vector<float> amount;           ///< kTile * kTile * layers
+  std::vector<float> k, s;             ///< 3 * kTile * kTile * layers
+  std::vector<float> soluble, binder;  ///< kTile * kTile * layers
+  Tile(int first, int count)
+      : z0(first), layers(count), amount(std::size_t(kTile) * kTile * count, 0.f),
         k(3 * amount.size(), 0.f), s(3 * amount.size(), 0.f),
         soluble(amount.size(), 0.f), binder(amount.size(), 0.f) {}
+  int z_end() const { return z0 + layers; }
+  bool holds(int kk) const { return kk >= z0 && kk < z_end(); }
   PigmentVoxel get(std::size_t n) const {
     return {amount[n], {k[3 * n], k[3 * n + 1], k[3 * n + 2]}, {s[3 * n], s[3 * n + 1], s[3 * n + 2]},
             soluble[n], binder[n]};
@@ -181,8 +196,9 @@ struct Canvas::Tile {
     s[3 * n] = v.s.r, s[3 * n + 1] = v.s.g, s[3 * n + 2] = v.s.b;
     soluble[n] = v.soluble, binder[n] = v.binder;
   }
+  /// Index of layer kk (absolute, inside the window) of local column (li, lj).
   std::size_t index(int li, int lj, int kk) const {
-    return (static_cast<std::size_t>(li) * kTile + lj) * size_z + kk;
+    return (static_cast<std::size_t>(li) * kTile + lj) * layers + (kk - z0);
   }
 };
 
@@ -198,7 +214,7 @@ void Canvas::for_each_pigment_in_tile(std::size_t slot, F&& f) const {
     for (int lj = 0; lj < kTile; ++lj) {
       const int j = tj * kTile + lj;
       if (j >= size_y()) break;
-      for (int kk = 0; kk < t->size_z; ++kk) {
+      for (int kk = t->z0; kk < t->z_end(); ++kk) {
         const std::size_t n = t->index(li, lj, kk);
         if (t->amount[n] == 0.f) continue;
         f(i, j, kk, t->get(n));

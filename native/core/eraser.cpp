@@ -47,7 +47,9 @@ EraserReport apply_eraser(Canvas& canvas, const EraserPats& e, float tolerance) 
         if (take <= 0) continue;
         ++report.touched_columns;
         int emptied = 0;
-        for (int k = column.size_z - 1; k >= 0 && emptied < take; --k) {
+        // From the top of the pigment or of the paper, whichever is higher:
+        // bare paper above the pigment shields it.
+        for (int k = std::max(column.z_end, canvas.paper_depth()) - 1; k >= 0 && emptied < take; --k) {
           const float amount = canvas.pigment(i, j, k).amount;
           if (amount > 0.f) {
             canvas.set_pigment(i, j, k, PigmentVoxel{});

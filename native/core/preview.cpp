@@ -95,8 +95,8 @@ class Reconstruction {
         top = std::max(top, depth_ - 1);
         const Canvas::PigmentColumn p = c_.pigment_column(i + di, j + dj);
         if (!p.amount) continue;
-        for (int k = p.size_z - 1; k >= 0; --k)
-          if (p.amount[k] > 0.f) {
+        for (int k = p.z_end - 1; k >= p.z_begin; --k)
+          if (p.amount_at(k) > 0.f) {
             top = std::max(top, k), pigment = true;
             break;
           }
@@ -153,11 +153,12 @@ class Reconstruction {
       if (!pigment) continue;
       const Canvas::PigmentColumn p = c_.pigment_column(ci, cj);
       if (!p.amount) continue;
-      for (int k = 0; k < std::min(p.size_z, layers); ++k) {
-        if (p.amount[k] == 0.f) continue;
+      for (int k = p.z_begin; k < std::min(p.z_end, layers); ++k) {
+        const int n = k - p.z_begin;
+        if (p.amount[n] == 0.f) continue;
         for (int ch = 0; ch < 3; ++ch) {
-          k_[3 * (k + 1) + ch] += w * p.k[3 * k + ch];
-          s_[3 * (k + 1) + ch] += w * p.s[3 * k + ch];
+          k_[3 * (k + 1) + ch] += w * p.k[3 * n + ch];
+          s_[3 * (k + 1) + ch] += w * p.s[3 * n + ch];
         }
       }
     }

@@ -210,8 +210,9 @@ WaterReport apply_water(Canvas& canvas, const WaterStroke& stroke, float toleran
         const int h = canvas.height(col.x, col.y);
         const std::size_t first = voxels.size();
         bool source_above = false;
-        for (int k = column.size_z - 1; k >= 0; --k) {
-          const float amount = column.amount[k];
+        // Above the tile's window there is no pigment: nothing to wet there.
+        for (int k = column.z_end - 1; k >= 0; --k) {
+          const float amount = column.amount_at(k);
           const bool wetted = k >= h - 1;
           if (!wetted && !source_above) break;
           if (amount <= 0.f) {

@@ -12,6 +12,7 @@ add_library(pencilvox_io STATIC
   image_file.cpp
   system_memory.cpp
   vdb_archive.cpp
+  vdb_stream_writer.cpp
 )
 target_link_libraries(pencilvox_io PUBLIC pencilvox_core PRIVATE OpenVDB::openvdb PkgConfig::OIIO)
 # vdb_archive.cpp checks Blosc chunks before OpenVDB decompresses them.

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 
@@ -22,6 +23,7 @@
 #include "io/atomic_output.h"
 #include "io/render_paper.h"
 #include "io/vdb_archive.h"
+#include "io/vdb_stream_writer.h"
 
 namespace pencilvox {
 
@@ -61,16 +63,6 @@ typename GridT::Ptr new_grid(const char* name, const openvdb::math::Transform::P
   return grid;
 }
 
-/// A dense paper array (x slowest, z fastest) as a sparse grid: zeros stay inactive.
-FloatGrid::Ptr paper_grid(const char* name, const Canvas& c, const float* data,
-                          const openvdb::math::Transform::Ptr& xform) {
-  auto grid = new_grid<FloatGrid>(name, xform);
-  const DenseZYX dense(paper_bbox(c), const_cast<float*>(data));
-  openvdb::tools::copyFromDense(dense, *grid, 0.f);
-  return grid;
-}
-
-
 openvdb::MetaMap file_metadata(const Drawing& drawing, const char* layer) {
   const Canvas& c = drawing.canvas;
   openvdb::MetaMap meta;
@@ -88,18 +80,20 @@ openvdb::MetaMap file_metadata(const Drawing& drawing, const char* layer) {
   return meta;
 }
 
-/// `compress`: Blosc (or zip) on top of the active-mask compression. Pigment
-/// files rewritten after every stroke skip it: floats of pigment compress
-/// poorly and the time matters more than the bytes there.
-void write_file(const openvdb::GridPtrVec& grids, const openvdb::MetaMap& meta, const std::string& path,
-                bool compress) {
+/// Writes a file of `count` grids, each built by make(n) only when its turn
+/// comes and freed once written: the export holds one grid beside the canvas,
+/// not all of them (io/vdb_stream_writer.h). `compress`: Blosc (or zip) on top
+/// of the active-mask compression. Pigment files rewritten after every stroke
+/// skip it: floats of pigment compress poorly and the time matters more than
+/// the bytes there.
+void write_grids(const std::string& path, const openvdb::MetaMap& meta, bool compress, int count,
+                 const std::function<openvdb::GridBase::Ptr(int)>& make) {
   write_atomically(path, [&](const std::string& temporary) {
     try {
-      openvdb::io::File file(temporary);
       const std::uint32_t codec = openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
                                                                               : openvdb::io::COMPRESS_ZIP;
-      file.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK | (compress ? codec : 0u));
-      file.write(grids, meta);
+      VdbStreamWriter file(temporary, meta, count, openvdb::io::COMPRESS_ACTIVE_MASK | (compress ? codec : 0u));
+      for (int n = 0; n < count; ++n) file.write(*make(n));
       file.close();
     } catch (const openvdb::Exception& e) {
       throw InputError(fmt::format("{}: cannot write: {}", path, e.what()));
@@ -107,100 +101,111 @@ void write_file(const openvdb::GridPtrVec& grids, const openvdb::MetaMap& meta, 
   });
 }
 
-struct PigmentGrids {
-  FloatGrid::Ptr amount;
-  Vec3SGrid::Ptr k, s;
-  FloatGrid::Ptr soluble, binder;  ///< only with the medium
-  openvdb::GridPtrVec all() const {
-    openvdb::GridPtrVec v{amount, k, s};
-    if (soluble) v.push_back(soluble), v.push_back(binder);
-    return v;
-  }
-};
-
-/// What the pigment grids are for: rendering needs amount, K and S; the
-/// solver also needs the lead's medium (solubility and binder) to continue.
-enum class PigmentUse { Render, Solver };
-
-/// The leaves one canvas tile fills in one grid. A tile's kTile x kTile
-/// columns are whole leaves (8 x 8 x 8), so different tiles fill different
-/// leaves and can be built concurrently, without the trees.
+/// Leaves (8 x 8 x 8) of one grid, made concurrently per block of work and
+/// handed to the tree in block order: the same tree whatever the thread count.
 template <class GridT>
-class TileLeaves {
+class LeafBlocks {
  public:
   using Leaf = typename GridT::TreeType::LeafNodeType;
   using Value = typename GridT::ValueType;
-  static_assert(Canvas::kTile % Leaf::DIM == 0, "pigment tiles must be made of whole leaves");
-
-  TileLeaves(int i0, int j0, int size_z)
-      : i0_(i0), j0_(j0), layers_((size_z + int(Leaf::DIM) - 1) / int(Leaf::DIM)),
-        leaves_(std::size_t(kPerEdge) * kPerEdge * std::size_t(layers_)) {}
-  void set(int i, int j, int k, const Value& v) {
-    const int slot = (((i - i0_) / int(Leaf::DIM)) * kPerEdge + (j - j0_) / int(Leaf::DIM)) * layers_ +
-                     k / int(Leaf::DIM);
-    auto& leaf = leaves_[static_cast<std::size_t>(slot)];
-    if (!leaf) leaf = std::make_unique<Leaf>(Coord(i, j, k), openvdb::zeroVal<Value>(), false);
-    leaf->setValueOn(Coord(i, j, k), v);
+  explicit LeafBlocks(std::size_t blocks) : blocks_(blocks) {}
+  /// Sets voxel ijk of block n (one thread per block). A block holds few
+  /// leaves and its voxels come leaf by leaf: the search starts at the newest.
+  void set(std::size_t n, const Coord& ijk, const Value& v) {
+    auto& leaves = blocks_[n];
+    const Coord origin = ijk & ~(int(Leaf::DIM) - 1);
+    Leaf* leaf = nullptr;
+    for (auto it = leaves.rbegin(); it != leaves.rend() && !leaf; ++it)
+      if ((*it)->origin() == origin) leaf = it->get();
+    if (!leaf) {
+      leaves.push_back(std::make_unique<Leaf>(origin, openvdb::zeroVal<Value>(), false));
+      leaf = leaves.back().get();
+    }
+    leaf->setValueOn(ijk, v);
   }
   /// Hands the leaves to the grid's tree (which owns them from then on).
   void add_to(GridT& grid) {
-    for (auto& leaf : leaves_)
-      if (leaf) grid.tree().addLeaf(leaf.release());
+    for (auto& leaves : blocks_)
+      for (auto& leaf : leaves) grid.tree().addLeaf(leaf.release());
+    blocks_.clear();
   }
 
  private:
-  static constexpr int kPerEdge = Canvas::kTile / int(Leaf::DIM);
-  int i0_, j0_, layers_;
-  std::vector<std::unique_ptr<Leaf>> leaves_;
+  std::vector<std::vector<std::unique_ptr<Leaf>>> blocks_;
 };
 
-/// The pigment grids. Each tile's leaves of every grid are filled in one
-/// walk, tiles in parallel, then added to the trees in tile order (the same
-/// trees whatever the thread count). `visit` also sees every voxel, for the
-/// density grid: it is called concurrently for voxels of different tiles.
-template <class F>
-PigmentGrids pigment_grids(const Canvas& c, const openvdb::math::Transform::Ptr& xform, PigmentUse use, F&& visit) {
-  PigmentGrids g{new_grid<FloatGrid>(kPigment, xform), new_grid<Vec3SGrid>(kPigmentK, xform),
-                 new_grid<Vec3SGrid>(kPigmentS, xform), nullptr, nullptr};
-  const bool medium = use == PigmentUse::Solver;
-  if (medium) {
-    g.soluble = new_grid<FloatGrid>(kPigmentSoluble, xform);
-    g.binder = new_grid<FloatGrid>(kPigmentBinder, xform);
-  }
-  struct Leaves {
-    TileLeaves<FloatGrid> amount;
-    TileLeaves<Vec3SGrid> k, s;
-    TileLeaves<FloatGrid> soluble, binder;
-  };
-  const std::vector<std::size_t> slots = c.pigment_tile_slots();
-  const int tiles_x = (c.size_x() + Canvas::kTile - 1) / Canvas::kTile;
-  std::vector<std::unique_ptr<Leaves>> tiles(slots.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t n = r.begin(); n < r.end(); ++n) {
-      const int i0 = static_cast<int>(slots[n] % std::size_t(tiles_x)) * Canvas::kTile;
-      const int j0 = static_cast<int>(slots[n] / std::size_t(tiles_x)) * Canvas::kTile;
-      const int nz = c.size_z();
-      auto t = std::make_unique<Leaves>(Leaves{{i0, j0, nz}, {i0, j0, nz}, {i0, j0, nz}, {i0, j0, nz}, {i0, j0, nz}});
-      c.for_each_pigment_in_tile(slots[n], [&](int i, int j, int k, const PigmentVoxel& v) {
-        t->amount.set(i, j, k, v.amount);
-        t->k.set(i, j, k, openvdb::Vec3s(v.k.r, v.k.g, v.k.b));
-        t->s.set(i, j, k, openvdb::Vec3s(v.s.r, v.s.g, v.s.b));
-        // The lead's medium, for watering; zero where a dry pencil drew.
-        if (medium && v.soluble != 0.f) t->soluble.set(i, j, k, v.soluble);
-        if (medium && v.binder != 0.f) t->binder.set(i, j, k, v.binder);
-        visit(i, j, k, v);
-      });
-      tiles[n] = std::move(t);
-    }
+/// The stored paper (io/render_paper.h): pulp + talc at render precision,
+/// made leaf by leaf from the canvas, a block per 8 x 8 columns, in parallel.
+/// Zeros stay inactive.
+FloatGrid::Ptr paper_grid(const Canvas& c, const openvdb::math::Transform::Ptr& xform) {
+  auto grid = new_grid<FloatGrid>(kPaper, xform);
+  const int nx = c.size_x(), ny = c.size_y(), depth = c.paper_depth();
+  const float threshold = c.solid_threshold();
+  const std::size_t bx = static_cast<std::size_t>((nx + 7) / 8), by = static_cast<std::size_t>((ny + 7) / 8);
+  LeafBlocks<FloatGrid> leaves(bx * by);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bx), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t b = r.begin(); b < r.end(); ++b)
+      for (std::size_t c8 = 0; c8 < by; ++c8)
+        for (int i = int(b) * 8; i < std::min(nx, int(b) * 8 + 8); ++i)
+          for (int j = int(c8) * 8; j < std::min(ny, int(c8) * 8 + 8); ++j) {
+            const Canvas::PigmentColumn column = c.pigment_column(i, j);
+            const float* pulp = c.pulp_data() + c.paper_index(i, j, 0);
+            const float* talc = c.talc_data() + c.paper_index(i, j, 0);
+            for (int k = 0; k < depth; ++k) {
+              const float pigment = column.amount ? column.amount_at(k) : 0.f;
+              const float v = render_paper_occupancy(pulp[k] + talc[k], pigment, threshold);
+              if (v != 0.f) leaves.set(b * by + c8, Coord(i, j, k), v);
+            }
+          }
   });
-  for (auto& t : tiles) {
-    t->amount.add_to(*g.amount);
-    t->k.add_to(*g.k);
-    t->s.add_to(*g.s);
-    if (medium) t->soluble.add_to(*g.soluble), t->binder.add_to(*g.binder);
-  }
-  return g;
+  leaves.add_to(*grid);
+  return grid;
 }
+
+/// One pigment channel as a grid: value(v) of every pigment voxel for which
+/// keep(v) holds. Tiles are walked in parallel (a canvas tile's columns are
+/// whole leaves, so tiles share no leaf) and their leaves added in tile order.
+template <class GridT, class Value, class Keep>
+typename GridT::Ptr pigment_grid(const Canvas& c, const char* name, const openvdb::math::Transform::Ptr& xform,
+                                 Value&& value, Keep&& keep) {
+  static_assert(Canvas::kTile % 8 == 0, "pigment tiles must be made of whole leaves");
+  auto grid = new_grid<GridT>(name, xform);
+  const std::vector<std::size_t> slots = c.pigment_tile_slots();
+  LeafBlocks<GridT> leaves(slots.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t n = r.begin(); n < r.end(); ++n)
+      c.for_each_pigment_in_tile(slots[n], [&](int i, int j, int k, const PigmentVoxel& v) {
+        if (keep(v)) leaves.set(n, Coord(i, j, k), value(v));
+      });
+  });
+  leaves.add_to(*grid);
+  return grid;
+}
+
+/// Pigment grid n, in the order of the format's table: rendering needs
+/// amount, K and S (the first three); the solver also needs the lead's
+/// medium (solubility and binder) to continue.
+openvdb::GridBase::Ptr pigment_channel(const Canvas& c, int n, const openvdb::math::Transform::Ptr& xform) {
+  auto all = [](const PigmentVoxel&) { return true; };
+  switch (n) {
+    case 0: return pigment_grid<FloatGrid>(c, kPigment, xform, [](const PigmentVoxel& v) { return v.amount; }, all);
+    case 1:
+      return pigment_grid<Vec3SGrid>(c, kPigmentK, xform,
+                                     [](const PigmentVoxel& v) { return openvdb::Vec3s(v.k.r, v.k.g, v.k.b); }, all);
+    case 2:
+      return pigment_grid<Vec3SGrid>(c, kPigmentS, xform,
+                                     [](const PigmentVoxel& v) { return openvdb::Vec3s(v.s.r, v.s.g, v.s.b); }, all);
+    // The lead's medium, for watering; zero (inactive) where a dry pencil drew.
+    case 3:
+      return pigment_grid<FloatGrid>(c, kPigmentSoluble, xform, [](const PigmentVoxel& v) { return v.soluble; },
+                                     [](const PigmentVoxel& v) { return v.soluble != 0.f; });
+    default:
+      return pigment_grid<FloatGrid>(c, kPigmentBinder, xform, [](const PigmentVoxel& v) { return v.binder; },
+                                     [](const PigmentVoxel& v) { return v.binder != 0.f; });
+  }
+}
+constexpr int kRenderChannels = 3;  // amount, K, S
+constexpr int kSolverChannels = 5;  // and soluble, binder
 
 openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
   // The grids' transform is in metres. OpenVDB refuses a scale map whose
@@ -222,43 +227,20 @@ void write_pigment_vdb(const Drawing& drawing, const std::string& path) {
   init_openvdb();
   // A pigment-only file is a render layer, rewritten after every stroke:
   // the solver's medium channels stay in the whole canvas file.
-  const PigmentGrids g = pigment_grids(drawing.canvas, canvas_transform(drawing.canvas), PigmentUse::Render,
-                                       [](int, int, int, const PigmentVoxel&) {});
-  write_file(g.all(), file_metadata(drawing, "pigment"), path, /*compress=*/false);
+  const Canvas& c = drawing.canvas;
+  const auto xform = canvas_transform(c);
+  write_grids(path, file_metadata(drawing, "pigment"), /*compress=*/false, kRenderChannels,
+              [&](int n) { return pigment_channel(c, n, xform); });
 }
 
 void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
   init_openvdb();
   const Canvas& c = drawing.canvas;
-  auto xform = canvas_transform(c);
-
-  // Pigment inside the paper layers, for the stored paper's solid
-  // classification (io/render_paper.h); above the paper there is no paper.
-  LargeArray<float> paper_pigment(c.paper_voxel_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, c.paper_voxel_count(), 1 << 16),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      std::fill(paper_pigment.data() + r.begin(), paper_pigment.data() + r.end(), 0.f);
-                    });
-  const PigmentGrids pigment = pigment_grids(c, xform, PigmentUse::Solver, [&](int i, int j, int k, const PigmentVoxel& v) {
-    if (k < c.paper_depth()) paper_pigment[c.paper_index(i, j, k)] = v.amount;
+  const auto xform = canvas_transform(c);
+  // The paper first, then the pigment channels (the format's table).
+  write_grids(path, file_metadata(drawing, "all"), /*compress=*/true, 1 + kSolverChannels, [&](int n) {
+    return n == 0 ? openvdb::GridBase::Ptr(paper_grid(c, xform)) : pigment_channel(c, n - 1, xform);
   });
-  // The paper at render precision, in place of the pigment array: the exact
-  // pulp and talc are the document's (regenerated by read_drawing_vdb).
-  float* occupancy = paper_pigment.data();
-  const float threshold = c.solid_threshold();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, c.paper_voxel_count(), 1 << 16),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t n = r.begin(); n < r.end(); ++n)
-                        occupancy[n] = render_paper_occupancy(c.pulp_data()[n] + c.talc_data()[n], occupancy[n], threshold);
-                    });
-  openvdb::GridPtrVec grids;
-  grids.push_back(paper_grid(kPaper, c, occupancy, xform));
-  grids.push_back(pigment.amount);
-  grids.push_back(pigment.k);
-  grids.push_back(pigment.s);
-  grids.push_back(pigment.soluble);
-  grids.push_back(pigment.binder);
-  write_file(grids, file_metadata(drawing, "all"), path, /*compress=*/true);
 }
 
 namespace {
@@ -402,7 +384,7 @@ void check_regenerated_paper(const Canvas& c, const float* stored, const std::st
         const Canvas::PigmentColumn column = c.pigment_column(i, j);
         for (int k = 0; k < depth; ++k) {
           const std::size_t n = c.paper_index(i, j, k);
-          const float pigment = column.amount ? column.amount[k] : 0.f;
+          const float pigment = column.amount ? column.amount_at(k) : 0.f;
           if (render_paper_occupancy(c.pulp_data()[n] + c.talc_data()[n], pigment, threshold) != stored[n]) {
             std::int64_t none = -1;
             first_bad.compare_exchange_strong(none, static_cast<std::int64_t>(n));

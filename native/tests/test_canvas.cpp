@@ -64,6 +64,42 @@ TEST(Canvas, GrowsInZInsteadOfDroppingPigment) {
   EXPECT_EQ(visited, 2);
 }
 
+TEST(Canvas, ATileHoldsOnlyTheLayersItsPigmentSpans) {
+  // Two tiles: one with a tall stack, one with a single voxel near the paper.
+  Canvas c(shape(40, 16, 6, 10));
+  const std::size_t tile_layer = std::size_t(Canvas::kTile) * Canvas::kTile * 9 * sizeof(float);
+  c.add_pigment(3, 3, 5, {0.25f, {1, 2, 3}, {4, 5, 6}, 0.1f, 0.2f});
+  const std::size_t one = c.pigment_bytes();
+  for (int k = 5; k < 60; ++k) c.add_pigment(20, 4, k, {0.5f, {1, 1, 1}, {1, 1, 1}});
+  EXPECT_GE(c.size_z(), 60);
+  // The first tile kept its small window although the canvas grew to 60 layers...
+  EXPECT_LT(one, 8 * tile_layer);
+  EXPECT_LT(c.pigment_bytes(), one + 60 * tile_layer);
+  EXPECT_GT(c.pigment_bytes(), one + 55 * tile_layer);
+  // ... and growing a window downward and upward keeps what it held.
+  c.add_pigment(3, 3, 0, {0.125f, {1, 1, 1}, {1, 1, 1}});
+  c.add_pigment(3, 3, 9, {0.375f, {1, 1, 1}, {1, 1, 1}});
+  const PigmentVoxel v = c.pigment(3, 3, 5);
+  EXPECT_EQ(v.amount, 0.25f);
+  EXPECT_EQ(v.k, (Rgb{1, 2, 3}));
+  EXPECT_EQ(v.s, (Rgb{4, 5, 6}));
+  EXPECT_EQ(v.soluble, 0.1f);
+  EXPECT_EQ(v.binder, 0.2f);
+  EXPECT_EQ(c.pigment(3, 3, 0).amount, 0.125f);
+  EXPECT_EQ(c.pigment(3, 3, 9).amount, 0.375f);
+  EXPECT_EQ(c.pigment(3, 3, 4).amount, 0.f);
+  EXPECT_EQ(c.pigment(3, 3, 59).amount, 0.f);  // past the window: air
+  const Canvas::PigmentColumn column = c.pigment_column(3, 3);
+  EXPECT_LE(column.z_begin, 0);
+  EXPECT_GE(column.z_end, 10);
+  EXPECT_EQ(column.amount_at(5), 0.25f);
+  EXPECT_EQ(column.amount_at(column.z_end), 0.f);
+  EXPECT_NEAR(c.total_pigment(), 0.75 + 55 * 0.5, 1e-6);
+  // Emptying a voxel outside every window makes no tile.
+  c.set_pigment(35, 12, 3, PigmentVoxel{});
+  EXPECT_EQ(c.allocated_tiles(), 2u);
+}
+
 TEST(Canvas, HeightIsOnePlusHighestSolidVoxel) {
   Canvas c(shape(3, 3, 4, 6));
   c.pulp_data()[c.paper_index(1, 1, 0)] = 1.f;
