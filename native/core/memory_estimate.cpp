@@ -39,6 +39,13 @@ constexpr std::size_t kPigmentChannels = 9;  ///< floats per pigment voxel (canv
 // (docs/PERFORMANCE.md).
 constexpr double kStackBase = 1.0;
 constexpr double kStackPerLoad = 1.0;
+// A tile's window of layers (canvas.h) spans the paper's relief, where
+// pigment lies in the valleys and on the tops, and grows with the stack:
+// kWindowBase + kWindowPerLoad x the tile's load, its growth's slack
+// included; a fit to the same runs. Each tile also costs its header.
+constexpr double kWindowBase = 6.0;
+constexpr double kWindowPerLoad = 0.3;
+constexpr std::size_t kTileOverheadBytes = 256;
 // Most columns stay far below the tallest: the top of an 8 x 8 block of
 // columns (what decides how many 8^3 leaves the export builds over it)
 // grows about a third as fast with the load as the tallest column.
@@ -224,53 +231,46 @@ MemoryEstimate estimate_memory(const Document& doc, const MemoryJob& job, std::s
   std::size_t tiles = 0;
   for (std::uint8_t t : s.touched) tiles += t;
   e.tiles = tiles;
-  const std::size_t tile_bytes = std::size_t(kTile) * kTile * std::size_t(e.size_z) * kPigmentChannels * sizeof(float);
-  e.pigment = tiles * tile_bytes;
-  if (job.existing) {
-    const std::size_t held = existing_tiles * std::size_t(kTile) * kTile * std::size_t(shape.size_z) *
-                             kPigmentChannels * sizeof(float);
-    e.pigment = e.pigment > held ? e.pigment - held : 0;
-  }
-
-  // Export. The paper grids (pulp, talc, density) have a leaf per 8 x 8 x 8
-  // block of the paper layers, the occupancy a float per paper voxel.
-  auto internal_nodes = [&](std::size_t z, std::size_t unit) {
-    return ceil_div(nx, 128) * ceil_div(ny, 128) * ceil_div(z, 128) * kInternal1Bytes * unit +
-           ceil_div(nx, 4096) * ceil_div(ny, 4096) * ceil_div(z, 4096) * kInternal2Bytes * unit;
-  };
-  const std::size_t paper_leaves = ceil_div(nx, 8) * ceil_div(ny, 8) * ceil_div(depth, 8);
-  std::size_t whole = 3 * (paper_leaves * kVdbFloatLeafBytes + internal_nodes(depth, 1)) + columns * depth * sizeof(float);
-  // Pigment grids: in each touched tile, 2 x 2 leaf columns over the layers
-  // its pigment reaches; the density grid gets the leaves above the paper's.
-  bool soluble = false;
-  for (const auto& [name, pencil] : doc.pencils) soluble = soluble || pencil.water_soluble > 0.0;
-  const std::size_t paper_layers = ceil_div(depth, 8);
+  // The load of each touched tile: its most-loaded cell.
   std::vector<float> tile_load(s.touched.size(), 0.f);
   for (int cy = 0; cy < s.cells_y && !s.load.empty(); ++cy)
     for (int cx = 0; cx < s.cells_x; ++cx) {
       float& t = tile_load[std::size_t(cy * kCell / kTile) * s.tiles_x + std::size_t(cx * kCell / kTile)];
       t = std::max(t, s.load[std::size_t(cy) * s.cells_x + cx]);
     }
-  std::size_t leaf_stacks = 0, above_leaves = 0;  // per leaf column, summed over the touched tiles
-  double above_voxels = 0;                        // pigment voxels above the paper layers
+  // Pigment: each touched tile holds the window of layers its pigment spans
+  // (canvas.h), wider where more strokes stack.
+  double window_layers = 0;
+  for (std::size_t t = 0; t < s.touched.size(); ++t)
+    if (s.touched[t]) window_layers += std::min<double>(e.size_z, kWindowBase + kWindowPerLoad * tile_load[t]);
+  e.pigment = static_cast<std::size_t>(window_layers * kTile * kTile * kPigmentChannels * sizeof(float)) +
+              tiles * kTileOverheadBytes;
+  if (job.existing) {
+    const std::size_t held = job.existing->pigment_bytes();
+    e.pigment = e.pigment > held ? e.pigment - held : 0;
+  }
+
+  // Export, one grid at a time (io/vdb_stream_writer.h): the peak is the
+  // largest grid. The paper grid has a leaf per 8 x 8 x 8 block of the paper
+  // layers; each pigment grid, in each touched tile, 2 x 2 leaf columns over
+  // the layers its pigment reaches. The largest pigment grid is K's (or S's).
+  auto internal_nodes = [&](std::size_t z, std::size_t unit) {
+    return ceil_div(nx, 128) * ceil_div(ny, 128) * ceil_div(z, 128) * kInternal1Bytes * unit +
+           ceil_div(nx, 4096) * ceil_div(ny, 4096) * ceil_div(z, 4096) * kInternal2Bytes * unit;
+  };
+  const std::size_t paper_leaves = ceil_div(nx, 8) * ceil_div(ny, 8) * ceil_div(depth, 8);
+  // Leaves, the tree above them and the list of leaf blocks they are made in.
+  const std::size_t paper_grid = paper_leaves * (kVdbFloatLeafBytes + sizeof(void*)) + internal_nodes(depth, 1) +
+                                 ceil_div(nx, 8) * ceil_div(ny, 8) * 3 * sizeof(void*);
+  std::size_t leaf_stacks = 0;  // leaf columns times their leaves in z, summed over the touched tiles
   for (std::size_t t = 0; t < s.touched.size(); ++t) {
     if (!s.touched[t]) continue;
     const double top = std::min<double>(e.size_z, shape.paper_depth + kStackBase + kBlockPerLoad * tile_load[t]);
-    const std::size_t layers = ceil_div(static_cast<std::size_t>(std::ceil(top)), 8);
-    leaf_stacks += layers * (kTile / 8) * (kTile / 8);
-    above_leaves += (layers > paper_layers ? layers - paper_layers : 0) * (kTile / 8) * (kTile / 8);
-    above_voxels += 0.5 * kTile * kTile * std::max(0.0, top - shape.paper_depth);
+    leaf_stacks += ceil_div(static_cast<std::size_t>(std::ceil(top)), 8) * (kTile / 8) * (kTile / 8);
   }
-  const std::size_t render = leaf_stacks * (kVdbFloatLeafBytes + 2 * kVdbVec3LeafBytes) +
-                             internal_nodes(e.size_z, 1) + 2 * internal_nodes(e.size_z, 2);
-  const std::size_t medium = leaf_stacks * kVdbFloatLeafBytes * (soluble ? 2 : 1) +
-                             internal_nodes(e.size_z, 1) * (soluble ? 2 : 1);
-  const std::size_t above = above_leaves * kVdbFloatLeafBytes;
-  // Pigment voxels above the paper, listed (16 bytes each, in vectors that
-  // grow by doubling) before the density grid takes them.
-  const std::size_t listed = static_cast<std::size_t>(above_voxels * 16 * 1.5);
-  if (job.export_canvas) e.export_bytes = whole + render + medium + above + listed;
-  if (job.export_pigment) e.export_bytes = std::max(e.export_bytes, render);
+  const std::size_t vec3_grid = leaf_stacks * (kVdbVec3LeafBytes + sizeof(void*)) + 2 * internal_nodes(e.size_z, 2);
+  if (job.export_canvas) e.export_bytes = std::max(paper_grid, vec3_grid);
+  if (job.export_pigment) e.export_bytes = std::max(e.export_bytes, vec3_grid);
 
   if (job.preview) {
     const std::size_t w = job.preview_width <= 0 ? nx : std::size_t(job.preview_width);

@@ -22,12 +22,16 @@ TEST(MemoryEstimate, CountsTheTilesAStrokeReaches) {
   // 18 to 102 spans tiles 1 .. 6.
   const MemoryEstimate e = estimate_memory(doc_with(kStroke));
   EXPECT_EQ(e.tiles, 6u);
-  EXPECT_EQ(e.pigment, 6u * 16 * 16 * e.size_z * 9 * sizeof(float));
+  // Each tile holds a window of a few layers (canvas.h), not the canvas' height.
+  const std::size_t layer = 6u * 16 * 16 * 9 * sizeof(float);
+  EXPECT_GE(e.pigment, 4 * layer);
+  EXPECT_LT(e.pigment, std::size_t(e.size_z) * layer);
   const MemoryEstimate blank = estimate_memory(doc_with(""));
   EXPECT_EQ(blank.tiles, 0u);
   EXPECT_EQ(blank.pigment, 0u);
   EXPECT_EQ(blank.paper, e.paper);
-  EXPECT_GT(e.export_bytes, blank.export_bytes);
+  // The export holds one grid at a time: here the paper's is the largest.
+  EXPECT_EQ(e.export_bytes, blank.export_bytes);
 }
 
 TEST(MemoryEstimate, WateringAddsTilesOnlyWhereItMeetsPigment) {
@@ -45,6 +49,9 @@ TEST(MemoryEstimate, HatchingPredictsATallerCanvas) {
   EXPECT_EQ(one.size_z, 10);  // small: depth 6 + headroom 4; one stroke stays within it
   EXPECT_GT(many.size_z, one.size_z);
   EXPECT_EQ(many.tiles, one.tiles);
+  // More strokes widen the tiles' windows, less than they raise the canvas.
+  EXPECT_GT(many.pigment, one.pigment);
+  EXPECT_LT(double(many.pigment) / one.pigment, double(many.size_z) / one.size_z);
 }
 
 TEST(MemoryEstimate, RefusesOverTheLimitInOneLine) {

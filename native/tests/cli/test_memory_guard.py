@@ -44,30 +44,34 @@ def test_a_drawing_over_max_memory_is_refused_before_work_starts(cli, tmp_path):
     doc.write_text(json.dumps(hatch_document(1024, 768, 2000, 8, 0.4)))
     before = listing(tmp_path)
     start = time.monotonic()
-    r = run_cli("--max-memory", "0.4", "draw", doc, "-o", tmp_path / "x.vdb", "--report", tmp_path / "r.json")
+    r = run_cli("--max-memory", "0.2", "draw", doc, "-o", tmp_path / "x.vdb", "--report", tmp_path / "r.json")
     seconds = time.monotonic() - start
     assert r.returncode == 2 and len(r.stderr_lines) == 1, r
     line = r.stderr_lines[0]
     assert line.startswith("pencilvox: this drawing needs about ") and " at its peak (paper " in line, r
     assert "pigment " in line and "export " in line, r
-    assert "more than --max-memory 409.6 MiB; use a larger voxel size, a smaller sheet, or raise --max-memory" \
+    assert "more than --max-memory 204.8 MiB; use a larger voxel size, a smaller sheet, or raise --max-memory" \
         in line, r
     assert listing(tmp_path) == before  # no canvas, no report, no temporary
-    # Before any work: no paper was made (drawing this takes some 3 s and 680 MB).
+    # Before any work: no paper was made (drawing this takes some 3 s and 310 MiB).
     assert r.max_rss_kb < 200 * 1024 and seconds < 2.5, (r.max_rss_kb, seconds)
     # The same drawing under a limit above its estimate is drawn.
     r = run_cli("-q", "--max-memory", "2", "draw", doc, "-o", tmp_path / "x.vdb")
     assert r.returncode == 0, r
 
 
-def test_the_a4_drawing_is_refused_not_killed(cli, tmp_path):
+def test_the_a4_drawing_is_refused_under_a_lower_limit_not_killed(cli, tmp_path):
     """Issue 13's A4 sheet at 0.04 mm with 20,000 strokes (once OOM-killed at
-    22.8 GiB): refused at once under the default 16 GiB."""
+    22.8 GiB) is estimated within its 8 GiB budget (scripts/bench-scaling.py
+    --series a4 measures the real peak), and refused at once under a lower
+    --max-memory."""
     doc = tmp_path / "a4.json"
     doc.write_text(json.dumps(hatch_document(5250, 7425, 20000, 80, 0.4, voxel_size_mm=0.04)))
     start = time.monotonic()
-    r = run_cli("draw", doc, "-o", tmp_path / "a4.vdb", timeout=30)
+    r = run_cli("--max-memory", "4", "draw", doc, "-o", tmp_path / "a4.vdb", timeout=30)
     assert r.returncode == 2 and len(r.stderr_lines) == 1, r
-    assert "GiB at its peak" in r.stderr and "more than --max-memory 16 GiB" in r.stderr, r
+    assert "GiB at its peak" in r.stderr and "more than --max-memory 4 GiB" in r.stderr, r
+    estimate = float(r.stderr.split("needs about ")[1].split(" GiB")[0])
+    assert 4 < estimate <= 8, r
     assert time.monotonic() - start < 10 and r.max_rss_kb < 400 * 1024, r
     assert not (tmp_path / "a4.vdb").exists()
