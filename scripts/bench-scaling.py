@@ -6,12 +6,15 @@ against sheet area, and of a pencil pass against stroke count
 each peak RSS is its own. The `memory` series draws hatched documents
 (scripts/hatch_document.py) with `pencilvox draw` and prints the memory
 guard's estimate beside the measured peak and their ratio (the estimate's
-budget: within 25 %). Writes the figures to docs/scaling.json, the plot
+budget: within 25 %), and the peak per drawn megapixel. The `a4` series
+(only when named) draws issue 13's A4 document and a blank A4 sheet: their
+peaks, times and file sizes (budgets: 8 GiB, 5 minutes, 3 GiB; blank 1 GiB). Writes the figures to docs/scaling.json, the plot
 to docs/scaling.png, and prints them as a Markdown table. Times are wall
 times and CPU times of all threads (less inflated by other processes' load).
 
     BUILD_DIR=build-bench bash scripts/build.sh
     /usr/bin/python3 scripts/bench-scaling.py --build-dir build-bench
+    /usr/bin/python3 scripts/bench-scaling.py --build-dir build-bench --series a4
     /usr/bin/python3 scripts/bench-scaling.py --replot          # only redraw docs/scaling.png from the JSON
 
 Needs python3-matplotlib (scripts/setup-debian.sh).
@@ -30,7 +33,11 @@ SERIES = {
     "hatch": ("BM_ScaleHatch", "pencil pass hatching the whole sheet (width 8, every 12 rows)"),
     "strokes": ("BM_ScaleStrokes", "pencil pass, N random strokes of width 8 on 2048 x 1536 x 6"),
     "memory": (None, "pencilvox draw of hatched documents (40 % of the sheet): estimated against measured peak"),
+    "a4": (None, "issue 13's A4 drawing (5250 x 7425 at 0.04 mm, 20,000 width-8 strokes over 40 %) and a blank A4"),
 }
+
+# Hatched documents cover this share of their sheet (hatch_document's coverage).
+COVERAGE = 0.4
 
 # (width, height, strokes, patches) of the memory series.
 MEMORY_RUNS = [(512, 384, 0, 1), (512, 384, 200, 4), (512, 384, 800, 4), (1024, 768, 250, 8), (1024, 768, 2000, 8),
@@ -50,7 +57,7 @@ def run_memory(cli):
         for w, h, n, p in MEMORY_RUNS:
             sys.stderr.write("bench-scaling.py: memory %dx%d, %d strokes ...\n" % (w, h, n))
             with open(doc, "w") as f:
-                json.dump(hatch_document(w, h, n, p, 0.4), f)
+                json.dump(hatch_document(w, h, n, p, COVERAGE), f)
             r = run_measured([cli, "-q", "--max-memory", "1000", "draw", doc, "-o", out, "--report", rep])
             if r["returncode"] != 0:
                 sys.exit("bench-scaling.py: %s" % r["output"])
@@ -61,7 +68,36 @@ def run_memory(cli):
             points.append({"arg": w, "size": [w, h], "megapixels": w * h / 1e6, "strokes": n, "time_s": r["wall_s"],
                            "cpu_s": r["cpu_s"], "peak_rss_mib": r["peak_rss_mib"], "estimate_mib": est,
                            "ratio": est / r["peak_rss_mib"], "size_z": report["after"]["size"][2],
-                           "estimated_size_z": e["size_z"], "others_cores": r["others_cores"]})
+                           "estimated_size_z": e["size_z"], "others_cores": r["others_cores"],
+                           "drawn_megapixels": COVERAGE * w * h / 1e6 if n else 0.0})
+    return points
+
+
+def run_a4(cli):
+    """The A4 drawing of issue 13 and the same sheet blank, each drawn and
+    written in a process of its own: peak RSS, times, the file's size, and
+    the peak per drawn megapixel (what the drawing adds to the blank sheet,
+    per megapixel of the sheet it covers)."""
+    import tempfile
+    from hatch_document import hatch_document
+    from bench_common import run_measured
+    points = []
+    with tempfile.TemporaryDirectory(dir=ROOT) as tmp:  # the file is GBs: not on a small /tmp
+        doc, out = os.path.join(tmp, "a4.json"), os.path.join(tmp, "a4.vdb")
+        for strokes in (0, 20000):
+            sys.stderr.write("bench-scaling.py: A4, %d strokes ...\n" % strokes)
+            with open(doc, "w") as f:
+                json.dump(hatch_document(5250, 7425, strokes, 80 if strokes else 1, COVERAGE, voxel_size_mm=0.04), f)
+            r = run_measured([cli, "-q", "draw", doc, "-o", out])
+            if r["returncode"] != 0:
+                sys.exit("bench-scaling.py: %s" % r["output"])
+            points.append({"arg": strokes, "size": [5250, 7425], "megapixels": 5250 * 7425 / 1e6, "strokes": strokes,
+                           "drawn_megapixels": COVERAGE * 5250 * 7425 / 1e6 if strokes else 0.0,
+                           "time_s": r["wall_s"], "cpu_s": r["cpu_s"], "peak_rss_mib": r["peak_rss_mib"],
+                           "file_mib": os.path.getsize(out) / 2.0 ** 20, "others_cores": r["others_cores"]})
+    blank = points[0]["peak_rss_mib"]
+    for p in points[1:]:
+        p["peak_per_drawn_mp_mib"] = (p["peak_rss_mib"] - blank) / p["drawn_megapixels"]
     return points
 
 
@@ -71,7 +107,8 @@ def run_all(binary, series):
     for key in series:
         family, _ = SERIES[key]
         if family is None:
-            data["series"][key] = run_memory(os.path.join(os.path.dirname(os.path.dirname(binary)), "cli", "pencilvox"))
+            cli = os.path.join(os.path.dirname(os.path.dirname(binary)), "cli", "pencilvox")
+            data["series"][key] = run_memory(cli) if key == "memory" else run_a4(cli)
             continue
         points = []
         for name in names:
@@ -103,6 +140,19 @@ def print_table(data):
                 print("| %d x %d | %d | %d (%d) | %.0f MiB | %.0f MiB | %.2f |" % (
                     p["size"][0], p["size"][1], p["strokes"], p["size_z"], p["estimated_size_z"],
                     p["peak_rss_mib"], p["estimate_mib"], p["ratio"]))
+            per = per_drawn_megapixel(points)
+            if per is not None:
+                print("\nPeak per drawn megapixel (fit of peak against drawn area, sheet area held): %.0f MiB" % per)
+            print()
+            continue
+        if key == "a4":
+            print("| A4 sheet | wall time | CPU time | peak RSS | file | peak per drawn megapixel |")
+            print("|---|---|---|---|---|---|")
+            for p in points:
+                per = "%.0f MiB" % p["peak_per_drawn_mp_mib"] if "peak_per_drawn_mp_mib" in p else "-"
+                print("| %s | %.0f s | %.0f s | %.2f GiB | %.2f GiB | %s |" % (
+                    "%d strokes" % p["strokes"] if p["strokes"] else "blank", p["time_s"], p["cpu_s"],
+                    p["peak_rss_mib"] / 1024, p["file_mib"] / 1024, per))
             print()
             continue
         x_name = "strokes" if key == "strokes" else "sheet"
@@ -115,6 +165,16 @@ def print_table(data):
                 x, p["megapixels"], p["strokes"], p["time_s"], cpu, p["peak_rss_mib"], p["others_cores"]))
         print()
     print("Before: %s. After: %s." % (data["machine_before"], data["machine_after"]))
+
+
+def per_drawn_megapixel(points):
+    """What a drawn megapixel adds to the peak: for each hatched run, its
+    peak less the blank run's of the same sheet, over its drawn area; the
+    mean over those runs (None without a blank run to compare with)."""
+    blank = {tuple(p["size"]): p["peak_rss_mib"] for p in points if not p["strokes"]}
+    per = [(p["peak_rss_mib"] - blank[tuple(p["size"])]) / p["drawn_megapixels"]
+           for p in points if p["strokes"] and tuple(p["size"]) in blank]
+    return sum(per) / len(per) if per else None
 
 
 def plot(data, path):
@@ -134,6 +194,12 @@ def plot(data, path):
         if all("cpu_s" in p for p in pts):
             axes[0][0].plot(x, [p["cpu_s"] for p in pts], "s--", color=color, alpha=0.7, label=label + ", CPU")
         axes[1][0].plot(x, [p["peak_rss_mib"] for p in pts], "o-", color=color, label=label)
+    pts = [p for key in ("memory", "a4") for p in data["series"].get(key, []) if p["strokes"]]
+    if pts:
+        per = per_drawn_megapixel(data["series"].get("memory", []))
+        axes[1][0].plot([p["megapixels"] for p in pts], [p["peak_rss_mib"] for p in pts], "^", color="tab:green",
+                        label="pencilvox draw, 40 %% hatched%s" % (
+                            ", %.0f MiB per drawn megapixel" % per if per is not None else ""))
     pts = data["series"].get("strokes", [])
     if pts:
         x = [p["strokes"] for p in pts]
@@ -167,7 +233,8 @@ def main():
     ap.add_argument("--build-dir", default=os.environ.get("BUILD_DIR", "build"))
     ap.add_argument("--json", default=os.path.join(ROOT, "docs/scaling.json"))
     ap.add_argument("--png", default=os.path.join(ROOT, "docs/scaling.png"))
-    ap.add_argument("--series", nargs="+", choices=sorted(SERIES), default=["paper", "hatch", "strokes", "memory"])
+    ap.add_argument("--series", nargs="+", choices=sorted(SERIES), default=["paper", "hatch", "strokes", "memory"],
+                    help="a4 (the A4 drawing, ~5 min and ~6 GiB) runs only when named")
     ap.add_argument("--replot", action="store_true", help="do not run; plot the JSON again")
     args = ap.parse_args()
     if args.replot:
@@ -178,6 +245,11 @@ def main():
         if not os.path.exists(binary):
             sys.exit("bench-scaling.py: no %s; build first: BUILD_DIR=%s bash scripts/build.sh" % (binary, args.build_dir))
         data = run_all(binary, args.series)
+        # The series not run this time keep their last figures.
+        if os.path.exists(args.json):
+            with open(args.json) as f:
+                kept = json.load(f).get("series", {})
+            data["series"] = {**{k: v for k, v in kept.items() if k not in data["series"]}, **data["series"]}
         with open(args.json, "w") as f:
             json.dump(data, f, indent=1)
     print_table(data)
