@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "core/error.h"
@@ -28,6 +29,8 @@ void check_shape(const CanvasShape& s) {
 
 Canvas::Canvas(const CanvasShape& shape) : shape_(shape) {
   check_shape(shape);
+  static std::atomic<std::uint64_t> canvases{0};
+  identity_ = ++canvases;
   const std::size_t columns = static_cast<std::size_t>(shape.size_x) * shape.size_y;
   pulp_ = LargeArray<float>(columns * shape.paper_depth);
   talc_ = LargeArray<float>(columns * shape.paper_depth);
@@ -77,7 +80,12 @@ Canvas::Tile& Canvas::tile_for_write(int i, int j, int k) {
       }
     slot = std::move(bigger);
   }
+  slot->version = ++pigment_writes_;
   return *slot;
+}
+
+std::uint64_t Canvas::tile_version(std::size_t slot) const {
+  return slot < tiles_.size() && tiles_[slot] ? tiles_[slot]->version : 0;
 }
 
 PigmentVoxel Canvas::pigment(int i, int j, int k) const {

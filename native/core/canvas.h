@@ -118,6 +118,12 @@ class Canvas {
     int z_begin = 0, z_end = 0;
     /// The amount at layer k, 0 outside the window.
     float amount_at(int layer) const { return layer >= z_begin && layer < z_end ? amount[layer - z_begin] : 0.f; }
+    /// The whole voxel at a layer inside the window.
+    PigmentVoxel voxel(int layer) const {
+      const std::size_t n = static_cast<std::size_t>(layer - z_begin);
+      return {amount[n], {k[3 * n], k[3 * n + 1], k[3 * n + 2]}, {s[3 * n], s[3 * n + 1], s[3 * n + 2]},
+              soluble[n], binder[n]};
+    }
   };
   PigmentColumn pigment_column(int i, int j) const;
   /// Adds to one voxel's pigment. The caller keeps occupancy <= 1.
@@ -139,6 +145,16 @@ class Canvas {
   /// voxel, so different tiles may be walked concurrently.
   template <class F>
   void for_each_pigment_in_tile(std::size_t slot, F&& f) const;
+  /// The slot of the tile holding column (i, j) (allocated or not).
+  std::size_t tile_slot(int i, int j) const {
+    return static_cast<std::size_t>(j / kTile) * tiles_x_ + i / kTile;
+  }
+  /// Changes whenever the tile's pigment may have changed (0: no tile).
+  /// With identity(), lets an exporter reuse what it made of a tile that
+  /// did not change since (io: PigmentFileWriter).
+  std::uint64_t tile_version(std::size_t slot) const;
+  /// Unique to this canvas in the process (kept when moved).
+  std::uint64_t identity() const { return identity_; }
   /// Sum of all pigment amounts, accumulated in double in a fixed order.
   double total_pigment() const;
   std::size_t allocated_tiles() const;
@@ -161,15 +177,14 @@ class Canvas {
   Tile* tile(int i, int j) const;
   /// The tile of column (i, j), made or its window grown to hold layer k.
   Tile& tile_for_write(int i, int j, int k);
-  std::size_t tile_slot(int i, int j) const {
-    return static_cast<std::size_t>(j / kTile) * tiles_x_ + i / kTile;
-  }
 
   CanvasShape shape_;
   LargeArray<float> pulp_, talc_;
   LargeArray<std::uint16_t> height_;
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<std::unique_ptr<Tile>> tiles_;
+  std::uint64_t identity_ = 0;
+  std::uint64_t pigment_writes_ = 0;  ///< the source of tile versions
 };
 
 /// Tile storage over the layers [z0, z0 + layers): columns in x-major order
@@ -177,6 +192,7 @@ class Canvas {
 struct Canvas::Tile {
   static constexpr std::size_t kChannels = 9;  ///< floats per voxel: amount, K, S, soluble, binder
   int z0 = 0, layers = 0;
+  std::uint64_t version = 0;           ///< the canvas's write count at the last write
   std::vector<float> amount;           ///< kTile * kTile * layers
   std::vector<float> k, s;             ///< 3 * kTile * kTile * layers
   std::vector<float> soluble, binder;  ///< kTile * kTile * layers

@@ -23,6 +23,7 @@
 #include "io/atomic_output.h"
 #include "io/render_paper.h"
 #include "io/vdb_archive.h"
+#include "io/streamed_grid.h"
 #include "io/vdb_stream_writer.h"
 
 namespace pencilvox {
@@ -80,6 +81,9 @@ openvdb::MetaMap file_metadata(const Drawing& drawing, const char* layer) {
   return meta;
 }
 
+/// The compression of the pigment file's grids: only the active mask's.
+constexpr std::uint32_t kPigmentFileCompression = openvdb::io::COMPRESS_ACTIVE_MASK;
+
 /// Writes a file of `count` grids, each built by make(n) only when its turn
 /// comes and freed once written: the export holds one grid beside the canvas,
 /// not all of them (io/vdb_stream_writer.h). `compress`: Blosc (or zip) on top
@@ -92,7 +96,7 @@ void write_grids(const std::string& path, const openvdb::MetaMap& meta, bool com
     try {
       const std::uint32_t codec = openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
                                                                               : openvdb::io::COMPRESS_ZIP;
-      VdbStreamWriter file(temporary, meta, count, openvdb::io::COMPRESS_ACTIVE_MASK | (compress ? codec : 0u));
+      VdbStreamWriter file(temporary, meta, count, kPigmentFileCompression | (compress ? codec : 0u));
       for (int n = 0; n < count; ++n) file.write(*make(n));
       file.close();
     } catch (const openvdb::Exception& e) {
@@ -101,107 +105,191 @@ void write_grids(const std::string& path, const openvdb::MetaMap& meta, bool com
   });
 }
 
-/// Leaves (8 x 8 x 8) of one grid, made concurrently per block of work and
-/// handed to the tree in block order: the same tree whatever the thread count.
-template <class GridT>
-class LeafBlocks {
- public:
-  using Leaf = typename GridT::TreeType::LeafNodeType;
-  using Value = typename GridT::ValueType;
-  explicit LeafBlocks(std::size_t blocks) : blocks_(blocks) {}
-  /// Sets voxel ijk of block n (one thread per block). A block holds few
-  /// leaves and its voxels come leaf by leaf: the search starts at the newest.
-  void set(std::size_t n, const Coord& ijk, const Value& v) {
-    auto& leaves = blocks_[n];
-    const Coord origin = ijk & ~(int(Leaf::DIM) - 1);
-    Leaf* leaf = nullptr;
-    for (auto it = leaves.rbegin(); it != leaves.rend() && !leaf; ++it)
-      if ((*it)->origin() == origin) leaf = it->get();
-    if (!leaf) {
-      leaves.push_back(std::make_unique<Leaf>(origin, openvdb::zeroVal<Value>(), false));
-      leaf = leaves.back().get();
-    }
-    leaf->setValueOn(ijk, v);
-  }
-  /// Hands the leaves to the grid's tree (which owns them from then on).
-  void add_to(GridT& grid) {
-    for (auto& leaves : blocks_)
-      for (auto& leaf : leaves) grid.tree().addLeaf(leaf.release());
-    blocks_.clear();
-  }
+using LeafMask = openvdb::util::NodeMask<3>;
 
- private:
-  std::vector<std::vector<std::unique_ptr<Leaf>>> blocks_;
-};
+/// Voxel offset inside a leaf, as LeafNode stores it (z fastest).
+constexpr int leaf_offset(int di, int dj, int dk) { return (di << 6) | (dj << 3) | dk; }
 
-/// The stored paper (io/render_paper.h): pulp + talc at render precision,
-/// made leaf by leaf from the canvas, a block per 8 x 8 columns, in parallel.
-/// Zeros stay inactive.
-FloatGrid::Ptr paper_grid(const Canvas& c, const openvdb::math::Transform::Ptr& xform) {
-  auto grid = new_grid<FloatGrid>(kPaper, xform);
-  const int nx = c.size_x(), ny = c.size_y(), depth = c.paper_depth();
-  const float threshold = c.solid_threshold();
-  const std::size_t bx = static_cast<std::size_t>((nx + 7) / 8), by = static_cast<std::size_t>((ny + 7) / 8);
-  LeafBlocks<FloatGrid> leaves(bx * by);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bx), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b < r.end(); ++b)
-      for (std::size_t c8 = 0; c8 < by; ++c8)
-        for (int i = int(b) * 8; i < std::min(nx, int(b) * 8 + 8); ++i)
-          for (int j = int(c8) * 8; j < std::min(ny, int(c8) * 8 + 8); ++j) {
-            const Canvas::PigmentColumn column = c.pigment_column(i, j);
-            const float* pulp = c.pulp_data() + c.paper_index(i, j, 0);
-            const float* talc = c.talc_data() + c.paper_index(i, j, 0);
-            for (int k = 0; k < depth; ++k) {
-              const float pigment = column.amount ? column.amount_at(k) : 0.f;
-              const float v = render_paper_occupancy(pulp[k] + talc[k], pigment, threshold);
-              if (v != 0.f) leaves.set(b * by + c8, Coord(i, j, k), v);
-            }
-          }
+/// A streamed grid's leaves: fill(origin, values) at every candidate origin,
+/// made concurrently, kept where some voxel is active.
+template <class Value, class Fill>
+std::vector<StreamedLeaf> find_leaves(const std::vector<Coord>& candidates, const Fill& fill) {
+  std::vector<LeafMask> masks(candidates.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    Value values[512];
+    for (std::size_t n = r.begin(); n < r.end(); ++n) masks[n] = fill(candidates[n], values);
   });
-  leaves.add_to(*grid);
+  std::vector<StreamedLeaf> leaves;
+  for (std::size_t n = 0; n < candidates.size(); ++n)
+    if (!masks[n].isOff()) leaves.push_back({candidates[n], masks[n]});
+  return leaves;
+}
+
+template <class GridT>
+std::shared_ptr<StreamedGrid<GridT>> streamed_grid(const char* name, const openvdb::math::Transform::Ptr& xform,
+                                                    std::vector<StreamedLeaf> leaves,
+                                                    typename StreamedGrid<GridT>::MakeRecord make) {
+  auto grid = std::make_shared<StreamedGrid<GridT>>(name, xform, std::move(leaves), std::move(make));
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
   return grid;
 }
 
-/// One pigment channel as a grid: value(v) of every pigment voxel for which
-/// keep(v) holds. Tiles are walked in parallel (a canvas tile's columns are
-/// whole leaves, so tiles share no leaf) and their leaves added in tile order.
-template <class GridT, class Value, class Keep>
-typename GridT::Ptr pigment_grid(const Canvas& c, const char* name, const openvdb::math::Transform::Ptr& xform,
-                                 Value&& value, Keep&& keep) {
+/// The stored paper (io/render_paper.h): pulp + talc at render precision,
+/// streamed from the canvas leaf by leaf (io/streamed_grid.h): the export
+/// holds no copy of the sheet's paper. Zeros stay inactive.
+openvdb::GridBase::Ptr paper_grid(const Canvas& c, const openvdb::math::Transform::Ptr& xform) {
+  const int nx = c.size_x(), ny = c.size_y(), depth = c.paper_depth();
+  const float threshold = c.solid_threshold();
+  auto fill = [&c, nx, ny, depth, threshold](const Coord& o, float* values) {
+    LeafMask mask;
+    std::fill_n(values, 512, 0.f);
+    for (int di = 0; di < 8 && o.x() + di < nx; ++di)
+      for (int dj = 0; dj < 8 && o.y() + dj < ny; ++dj) {
+        const int i = o.x() + di, j = o.y() + dj;
+        const Canvas::PigmentColumn column = c.pigment_column(i, j);
+        const float* pulp = c.pulp_data() + c.paper_index(i, j, 0);
+        const float* talc = c.talc_data() + c.paper_index(i, j, 0);
+        for (int dk = 0; dk < 8 && o.z() + dk < depth; ++dk) {
+          const int k = o.z() + dk;
+          const float v = render_paper_occupancy(pulp[k] + talc[k], column.amount ? column.amount_at(k) : 0.f, threshold);
+          if (v != 0.f) values[leaf_offset(di, dj, dk)] = v, mask.setOn(leaf_offset(di, dj, dk));
+        }
+      }
+    return mask;
+  };
+  std::vector<Coord> candidates;
+  for (int x = 0; x < nx; x += 8)
+    for (int y = 0; y < ny; y += 8)
+      for (int z = 0; z < depth; z += 8) candidates.emplace_back(x, y, z);
+  std::vector<StreamedLeaf> leaves = find_leaves<float>(candidates, fill);
+  return streamed_grid<FloatGrid>(kPaper, xform, std::move(leaves),
+                                  [fill](const StreamedLeaf& leaf, std::uint32_t compression,
+                                         std::string& scratch) -> const std::string& {
+                                    float values[512];
+                                    fill(leaf.origin, values);
+                                    append_leaf_record(scratch, leaf.mask, values, compression, 0.f);
+                                    return scratch;
+                                  });
+}
+
+}  // namespace
+
+/// What the last pigment file made of each tile, per channel: the leaves
+/// and their records, valid while the tile's version is the same.
+struct PigmentFileWriter::Records {
+  struct Tile {
+    std::uint64_t version = 0;
+    std::vector<StreamedLeaf> leaves;
+    std::vector<std::string> records;  ///< per leaf; empty: not made yet
+  };
+  std::uint64_t canvas = 0;
+  std::vector<Tile> channels[3];
+};
+
+namespace {
+
+/// One pigment channel as a streamed grid: value(v) of every pigment voxel
+/// for which keep(v) holds. A canvas tile's columns are whole leaves, so
+/// each leaf lies in one tile. With `cache`, a tile whose version did not
+/// change gives its leaves and records from there; they are made otherwise
+/// and kept for the next file.
+template <class GridT, class ValueOf, class Keep>
+openvdb::GridBase::Ptr pigment_grid(const Canvas& c, const char* name, const openvdb::math::Transform::Ptr& xform,
+                                    ValueOf value, Keep keep, std::vector<PigmentFileWriter::Records::Tile>* cache) {
   static_assert(Canvas::kTile % 8 == 0, "pigment tiles must be made of whole leaves");
-  auto grid = new_grid<GridT>(name, xform);
+  using Value = typename GridT::ValueType;
+  const int nx = c.size_x(), ny = c.size_y();
+  auto fill = [&c, nx, ny, value, keep](const Coord& o, Value* values) {
+    LeafMask mask;
+    std::fill_n(values, 512, openvdb::zeroVal<Value>());
+    for (int di = 0; di < 8 && o.x() + di < nx; ++di)
+      for (int dj = 0; dj < 8 && o.y() + dj < ny; ++dj) {
+        const Canvas::PigmentColumn column = c.pigment_column(o.x() + di, o.y() + dj);
+        if (!column.amount) continue;
+        for (int k = std::max(o.z(), column.z_begin), end = std::min(o.z() + 8, column.z_end); k < end; ++k) {
+          const PigmentVoxel v = column.voxel(k);
+          if (v.amount == 0.f || !keep(v)) continue;
+          values[leaf_offset(di, dj, k - o.z())] = value(v);
+          mask.setOn(leaf_offset(di, dj, k - o.z()));
+        }
+      }
+    return mask;
+  };
+  // Every leaf of every tile over its window, found per tile.
   const std::vector<std::size_t> slots = c.pigment_tile_slots();
-  LeafBlocks<GridT> leaves(slots.size());
+  std::vector<std::vector<StreamedLeaf>> per_tile(slots.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t n = r.begin(); n < r.end(); ++n)
-      c.for_each_pigment_in_tile(slots[n], [&](int i, int j, int k, const PigmentVoxel& v) {
-        if (keep(v)) leaves.set(n, Coord(i, j, k), value(v));
-      });
+    Value values[512];
+    for (std::size_t n = r.begin(); n < r.end(); ++n) {
+      const std::size_t slot = slots[n];
+      const std::uint64_t version = c.tile_version(slot);
+      if (cache && (*cache)[slot].version == version) {
+        per_tile[n] = (*cache)[slot].leaves;
+        continue;
+      }
+      // The tile's corner and window, from any of its columns.
+      const int ti = int(slot % std::size_t((nx + Canvas::kTile - 1) / Canvas::kTile)) * Canvas::kTile;
+      const int tj = int(slot / std::size_t((nx + Canvas::kTile - 1) / Canvas::kTile)) * Canvas::kTile;
+      const Canvas::PigmentColumn window = c.pigment_column(ti, tj);
+      for (int x = ti; x < std::min(nx, ti + Canvas::kTile); x += 8)
+        for (int y = tj; y < std::min(ny, tj + Canvas::kTile); y += 8)
+          for (int z = window.z_begin & ~7; z < window.z_end; z += 8) {
+            const LeafMask mask = fill(Coord(x, y, z), values);
+            if (!mask.isOff()) per_tile[n].push_back({Coord(x, y, z), mask});
+          }
+      if (cache) {
+        auto& t = (*cache)[slot];
+        t.version = version, t.leaves = per_tile[n];
+        t.records.assign(t.leaves.size(), std::string());
+      }
+    }
   });
-  leaves.add_to(*grid);
-  return grid;
+  std::vector<StreamedLeaf> leaves;
+  for (auto& tile : per_tile) leaves.insert(leaves.end(), tile.begin(), tile.end());
+  return streamed_grid<GridT>(
+      name, xform, std::move(leaves),
+      [&c, fill, cache](const StreamedLeaf& leaf, std::uint32_t compression,
+                        std::string& scratch) -> const std::string& {
+        std::string* kept = nullptr;
+        if (cache && compression == kPigmentFileCompression) {
+          auto& t = (*cache)[c.tile_slot(leaf.origin.x(), leaf.origin.y())];
+          for (std::size_t m = 0; m < t.leaves.size() && !kept; ++m)
+            if (t.leaves[m].origin == leaf.origin) kept = &t.records[m];
+          if (kept && !kept->empty()) return *kept;
+        }
+        Value values[512];
+        fill(leaf.origin, values);
+        std::string& out = kept ? *kept : scratch;
+        append_leaf_record(out, leaf.mask, values, compression, openvdb::zeroVal<Value>());
+        return out;
+      });
 }
 
 /// Pigment grid n, in the order of the format's table: rendering needs
 /// amount, K and S (the first three); the solver also needs the lead's
-/// medium (solubility and binder) to continue.
-openvdb::GridBase::Ptr pigment_channel(const Canvas& c, int n, const openvdb::math::Transform::Ptr& xform) {
+/// medium (solubility and binder) to continue. `cache`: the writer's, for
+/// the first three.
+openvdb::GridBase::Ptr pigment_channel(const Canvas& c, int n, const openvdb::math::Transform::Ptr& xform,
+                                       PigmentFileWriter::Records* cache = nullptr) {
   auto all = [](const PigmentVoxel&) { return true; };
+  auto tiles = [&](int channel) { return cache ? &cache->channels[channel] : nullptr; };
   switch (n) {
-    case 0: return pigment_grid<FloatGrid>(c, kPigment, xform, [](const PigmentVoxel& v) { return v.amount; }, all);
+    case 0: return pigment_grid<FloatGrid>(c, kPigment, xform, [](const PigmentVoxel& v) { return v.amount; }, all, tiles(0));
     case 1:
       return pigment_grid<Vec3SGrid>(c, kPigmentK, xform,
-                                     [](const PigmentVoxel& v) { return openvdb::Vec3s(v.k.r, v.k.g, v.k.b); }, all);
+                                     [](const PigmentVoxel& v) { return openvdb::Vec3s(v.k.r, v.k.g, v.k.b); }, all,
+                                     tiles(1));
     case 2:
       return pigment_grid<Vec3SGrid>(c, kPigmentS, xform,
-                                     [](const PigmentVoxel& v) { return openvdb::Vec3s(v.s.r, v.s.g, v.s.b); }, all);
+                                     [](const PigmentVoxel& v) { return openvdb::Vec3s(v.s.r, v.s.g, v.s.b); }, all,
+                                     tiles(2));
     // The lead's medium, for watering; zero (inactive) where a dry pencil drew.
     case 3:
       return pigment_grid<FloatGrid>(c, kPigmentSoluble, xform, [](const PigmentVoxel& v) { return v.soluble; },
-                                     [](const PigmentVoxel& v) { return v.soluble != 0.f; });
+                                     [](const PigmentVoxel& v) { return v.soluble != 0.f; }, nullptr);
     default:
       return pigment_grid<FloatGrid>(c, kPigmentBinder, xform, [](const PigmentVoxel& v) { return v.binder; },
-                                     [](const PigmentVoxel& v) { return v.binder != 0.f; });
+                                     [](const PigmentVoxel& v) { return v.binder != 0.f; }, nullptr);
   }
 }
 constexpr int kRenderChannels = 3;  // amount, K, S
@@ -224,13 +312,26 @@ openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
 }  // namespace
 
 void write_pigment_vdb(const Drawing& drawing, const std::string& path) {
+  PigmentFileWriter once(/*keep_records=*/false);
+  once.write(drawing, path);
+}
+
+PigmentFileWriter::PigmentFileWriter(bool keep_records) : records_(keep_records ? new Records : nullptr) {}
+PigmentFileWriter::~PigmentFileWriter() = default;
+
+void PigmentFileWriter::write(const Drawing& drawing, const std::string& path) {
   init_openvdb();
   // A pigment-only file is a render layer, rewritten after every stroke:
   // the solver's medium channels stay in the whole canvas file.
   const Canvas& c = drawing.canvas;
+  if (records_ && records_->canvas != c.identity()) {
+    records_->canvas = c.identity();
+    const std::size_t slots = c.tile_slot(c.size_x() - 1, c.size_y() - 1) + 1;
+    for (auto& channel : records_->channels) channel.assign(slots, Records::Tile());
+  }
   const auto xform = canvas_transform(c);
   write_grids(path, file_metadata(drawing, "pigment"), /*compress=*/false, kRenderChannels,
-              [&](int n) { return pigment_channel(c, n, xform); });
+              [&](int n) { return pigment_channel(c, n, xform, records_.get()); });
 }
 
 void write_drawing_vdb(const Drawing& drawing, const std::string& path) {

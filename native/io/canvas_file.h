@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,25 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path);
 /// interactive session rewrites after each stroke while the paper file,
 /// written once, stays (ARCHITECTURE 7).
 void write_pigment_vdb(const Drawing& drawing, const std::string& path);
+
+/// write_pigment_vdb for an interactive session, which rewrites the file
+/// after every stroke: it keeps what it made of each pigment tile (the
+/// file's bytes of its leaves) and makes again only the tiles that changed
+/// since, so a stroke costs the same on any sheet. Kept: about the pigment
+/// file's size in memory. One writer per canvas; given another canvas it
+/// starts over.
+class PigmentFileWriter {
+ public:
+  explicit PigmentFileWriter(bool keep_records = true);
+  ~PigmentFileWriter();
+  PigmentFileWriter(const PigmentFileWriter&) = delete;
+  PigmentFileWriter& operator=(const PigmentFileWriter&) = delete;
+  void write(const Drawing& drawing, const std::string& path);
+  struct Records;
+
+ private:
+  std::unique_ptr<Records> records_;
+};
 
 /// How exactly read_drawing_vdb must give the paper of a format 2 file,
 /// which stores it at render precision (io/render_paper.h).

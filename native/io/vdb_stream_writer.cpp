@@ -5,6 +5,7 @@
 #include <openvdb/io/GridDescriptor.h>
 
 #include <cstdint>
+#include <memory>
 
 namespace pencilvox {
 
@@ -30,9 +31,36 @@ void VdbStreamWriter::write(const openvdb::GridBase& grid) {
   if (written_ >= expected_) OPENVDB_THROW(openvdb::IoError, "more grids written than announced");
   if (!names_.insert(grid.getName()).second) OPENVDB_THROW(openvdb::IoError, "two grids named " + grid.getName());
   openvdb::io::GridDescriptor gd(grid.getName(), grid.type(), grid.saveFloatAsHalf());
-  // writeGrid takes shared ownership; the caller keeps the grid alive meanwhile.
-  writeGrid(gd, openvdb::GridBase::ConstPtr(&grid, [](const openvdb::GridBase*) {}), os_, /*seekable=*/true);
-  // Some compression options are set per grid: restore the file's (as Archive::write does).
+  // As Archive::writeGrid lays a grid out, but without its delayed-load
+  // metadata: OpenVDB 10 derives that from the grid's tree, which a
+  // StreamedGrid (io/streamed_grid.h) does not have, and readers that find
+  // it too short fail. Without it they read the leaves in order, as they
+  // read files older than the metadata.
+  auto grid_meta = std::make_shared<openvdb::io::StreamMetadata>(*stream_meta_);
+  grid_meta->setHalfFloat(grid.saveFloatAsHalf());
+  openvdb::io::setStreamMetadataPtr(os_, grid_meta, /*transfer=*/false);
+  gd.writeHeader(os_);
+  const std::int64_t offsets_at = os_.tellp();
+  gd.writeStreamPos(os_);  // a placeholder until the positions are known
+  gd.setGridPos(os_.tellp());
+  setGridCompression(os_, grid);  // writes the grid's compression flags
+  {
+    const openvdb::GridBase::Ptr described = openvdb::ConstPtrCast<openvdb::GridBase>(grid.copyGrid());
+    if (isGridStatsMetadataEnabled()) described->addStatsMetadata();
+    described->insertMeta(openvdb::GridBase::META_FILE_COMPRESSION,
+                          openvdb::StringMetadata(openvdb::io::compressionToString(openvdb::io::getDataCompression(os_))));
+    described->writeMeta(os_);
+  }
+  grid.writeTransform(os_);
+  grid.writeTopology(os_);
+  gd.setBlockPos(os_.tellp());
+  grid.writeBuffers(os_);
+  gd.setEndPos(os_.tellp());
+  os_.seekp(offsets_at, std::ios_base::beg);
+  gd.writeStreamPos(os_);
+  gd.seekToEnd(os_);
+  // The file's stream metadata and compression again (as Archive::write restores them).
+  openvdb::io::setStreamMetadataPtr(os_, stream_meta_, /*transfer=*/false);
   openvdb::io::setDataCompression(os_, compression());
   ++written_;
   if (!os_) OPENVDB_THROW(openvdb::IoError, "write failed");

@@ -7,7 +7,7 @@
 /// holds all its grids beside the canvas (on a hatched A4 sheet, about 10 GiB
 /// of them). This writer lays out the same file, in the same order of
 /// calls OpenVDB's Archive::write makes (header, file metadata, grid count,
-/// then each grid through Archive::writeGrid), but takes the grids one by
+/// then each grid as Archive::writeGrid lays it out), but takes the grids one by
 /// one: the caller builds a grid, writes it and frees it before building the
 /// next. Readers see an ordinary .vdb file (OpenVDB, pyopenvdb, Blender).
 #pragma once

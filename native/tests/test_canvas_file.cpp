@@ -276,3 +276,42 @@ TEST(VdbLeafSizes, AreTheMemoryEstimates) {
 }
 }  // namespace
 }  // namespace pencilvox
+
+namespace {
+/// A file's bytes but its header's UUID (io::Archive::writeHeader: magic 8,
+/// versions 12, grid offsets flag 1, then 36 characters), random per file.
+std::string bytes_but_uuid(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (s.size() > 57) s.replace(21, 36, 36, '-');
+  return s;
+}
+}  // namespace
+
+// An interactive session rewrites the pigment file after every stroke with a
+// PigmentFileWriter, which makes again only the tiles that changed: each of
+// its files must be the file written whole, byte for byte, whatever changed
+// (a voxel added, a tile's window grown down and up, a new tile, a voxel
+// emptied, another canvas given to the same writer).
+TEST_F(CanvasFile, ASessionsPigmentFilesAreThoseWrittenWhole) {
+  Drawing d = drawing_with_pigment();
+  PigmentFileWriter writer;
+  auto same = [&](const Drawing& drawing) {
+    writer.write(drawing, path("session.vdb"));
+    write_pigment_vdb(drawing, path("whole.vdb"));
+    return bytes_but_uuid(path("session.vdb")) == bytes_but_uuid(path("whole.vdb"));
+  };
+  EXPECT_TRUE(same(d));
+  d.canvas.add_pigment(11, 20, 5, {0.125f, {0.5f, 0.5f, 0.5f}, {0.25f, 0.25f, 0.25f}, 0.f, 0.f});
+  EXPECT_TRUE(same(d));
+  d.canvas.add_pigment(10, 21, 0, {0.25f, {0.1f, 0.1f, 0.1f}, {0.1f, 0.1f, 0.1f}, 0.f, 0.f});   // window grows down
+  d.canvas.add_pigment(10, 21, 17, {0.25f, {0.1f, 0.1f, 0.1f}, {0.1f, 0.1f, 0.1f}, 0.f, 0.f});  // and up: new leaves
+  EXPECT_TRUE(same(d));
+  d.canvas.add_pigment(130, 70, 4, {0.5f, {1.f, 1.f, 1.f}, {1.f, 1.f, 1.f}, 0.f, 0.f});  // a new tile
+  EXPECT_TRUE(same(d));
+  d.canvas.set_pigment(10, 20, 5, PigmentVoxel{});  // a voxel emptied
+  EXPECT_TRUE(same(d));
+  Drawing other = drawing_with_pigment();  // same tiles, versions, place: another canvas
+  EXPECT_TRUE(same(other));
+  EXPECT_TRUE(same(d));
+}
