@@ -18,6 +18,15 @@ void bind_files(py::module_& m) {
         py::gil_scoped_release release;
         write_pigment_vdb(d, path);
       }, py::arg("canvas"), py::arg("path"), "Writes only the pigment grids (small; rewritten after each stroke).");
+  py::class_<PigmentFileWriter>(m, "PigmentFileWriter",
+                                 "write_pigment_vdb for a session that rewrites the file after every stroke: it keeps "
+                                 "what it made of each pigment tile and makes again only the tiles that changed "
+                                 "(memory: about the file's size). One per canvas.")
+      .def(py::init<>())
+      .def("write", [](PigmentFileWriter& w, const Drawing& d, const std::string& path) {
+             py::gil_scoped_release release;
+             w.write(d, path);
+           }, py::arg("canvas"), py::arg("path"), "Writes the pigment grids, as write_pigment_vdb does.");
   m.def("read_vdb", [](const std::string& path, double max_memory_gib) {
         const auto limit = static_cast<std::size_t>(max_memory_gib * double(1ull << 30));
         py::gil_scoped_release release;

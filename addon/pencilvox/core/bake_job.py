@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """A bake as a job a worker thread runs.  No bpy.
 
-The solver calls (draw, continue_drawing, write_vdb, write_pigment_vdb)
+The solver calls (draw, continue_drawing, write_vdb, PigmentFileWriter.write)
 release the GIL in C++, so Blender's main thread stays free while a job runs;
 the modal operator polls ``status()`` on a timer and calls ``cancel()`` on
 Esc.  Nothing here touches bpy: the operator reloads the volumes on the main
@@ -44,14 +44,27 @@ def cached_canvas(canvas_path):
 # Canvases in memory that are ahead of their canvas.vdb.
 _DIRTY = set()
 
+# The pigment file writer of each kept canvas, by canvas path: it remakes
+# only the tiles a bake changed, so a stroke costs the same on any sheet.
+_PIGMENT_WRITERS = {}
+
+
+def pigment_writer(pv, canvas_path):
+    key = os.path.abspath(canvas_path)
+    if key not in _PIGMENT_WRITERS:
+        _PIGMENT_WRITERS[key] = pv.PigmentFileWriter()
+    return _PIGMENT_WRITERS[key]
+
 
 def forget_canvas(canvas_path=None):
     if canvas_path is None:
         _CANVASES.clear()
         _DIRTY.clear()
+        _PIGMENT_WRITERS.clear()
     else:
         _CANVASES.pop(os.path.abspath(canvas_path), None)
         _DIRTY.discard(os.path.abspath(canvas_path))
+        _PIGMENT_WRITERS.pop(os.path.abspath(canvas_path), None)
 
 
 def move_canvas(old_path, new_path):
@@ -59,6 +72,8 @@ def move_canvas(old_path, new_path):
     old, new = os.path.abspath(old_path), os.path.abspath(new_path)
     if old in _CANVASES:
         _CANVASES[new] = _CANVASES.pop(old)
+    if old in _PIGMENT_WRITERS:
+        _PIGMENT_WRITERS[new] = _PIGMENT_WRITERS.pop(old)
     if old in _DIRTY:
         _DIRTY.discard(old)
         _DIRTY.add(new)
@@ -207,7 +222,7 @@ class BakeJob:
                 _DIRTY.discard(key)
             else:
                 _DIRTY.add(key)
-            pv.write_pigment_vdb(d, self.pigment_path)
+            pigment_writer(pv, self.canvas_path).write(d, self.pigment_path)
             self.document = d.document
             _CANVASES[key] = d
             if self.preview_paper:
