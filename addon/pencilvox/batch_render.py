@@ -42,7 +42,9 @@ class UsageError(Exception):
     pass
 
 
-class _Parser(argparse.ArgumentParser):
+class Parser(argparse.ArgumentParser):
+    """argparse whose errors are one UsageError line (exit 2), not usage + error."""
+
     def error(self, message):  # one line, not usage + error
         raise UsageError("%s (see --help)" % message)
 
@@ -85,14 +87,19 @@ def _value_type(spec, choices):
 
 
 def make_parser():
-    from pencilvox.core import facts, framing, transfer
-    p = _Parser(prog=PROG, description="Render a Pencilvox canvas (.vdb) with Cycles.",
+    p = Parser(prog=PROG, description="Render a Pencilvox canvas (.vdb) with Cycles.",
                 epilog="Run as: blender -b --factory-startup --python batch_render.py -- ARGS")
     p.add_argument("--vdb", required=True, help="canvas file written by the solver")
     p.add_argument("-o", "--output", required=True,
                    help="image to write (.png, .exr, .jpg, .tif)")
-    # Every other option is data/render_options.json's, the table that
-    # `pencilvox render` reads too (it passes its options on as given).
+    add_render_options(p)
+    return p
+
+
+def add_render_options(p):
+    """Every option of data/render_options.json, the table that `pencilvox
+    render` reads too (it passes its options on as given), on parser ``p``."""
+    from pencilvox.core import facts, framing, transfer
     choices_from = {"paper_looks": list(transfer.PAPER_LOOKS), "presets": list(framing.PRESETS)}
     for spec in facts.load("render_options")["options"]:
         flag = "--" + spec["name"]
@@ -107,12 +114,12 @@ def make_parser():
     return p
 
 
-def script_args(argv):
+def script_args(argv, script=__file__):
     """The script's own arguments: after "--" (blender -b --python batch_render.py -- ARGS),
     or after the script (PYTHON batch_render.py ARGS, PYTHON having the bpy module)."""
     if "--" in argv:
         return argv[argv.index("--") + 1:]
-    if argv and os.path.basename(argv[0]) == os.path.basename(__file__):
+    if argv and os.path.basename(argv[0]) == os.path.basename(script):
         return argv[1:]
     return []
 
@@ -140,28 +147,38 @@ def log(msg):
     print("%s: %s" % (PROG, msg), flush=True)
 
 
-def run(a):
+class Setup:
+    """The scene ``build_scene`` made: scene, canvas object and its CanvasInfo,
+    resolution, step rate, whether it is denoised, the post-filter's
+    smoothing (voxels) and sigma (pixels; 0 = none)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def build_scene(a, say=None):
+    """A factory scene with the canvas ``a.vdb`` imported and the preset, Cycles,
+    denoising (and with ``a.layers`` the compositing layers) of the options
+    ``a`` (parse_args's); returns a Setup.  Raises UsageError for bad input.
+    ``say``: where its progress lines go (default: this script's log)."""
     import bpy
     from pencilvox import scene_setup, volumes
     from pencilvox.core import framing, postfilter, transfer
     from pencilvox.core.canvas_info import CanvasFileError
 
     vdb = os.path.abspath(a.vdb)
-    out = os.path.abspath(a.output)
     if not os.path.isfile(vdb):
         raise UsageError("no such file: %s" % vdb)
-    if not os.path.isdir(os.path.dirname(out)):
-        raise UsageError("output folder does not exist: %s" % os.path.dirname(out))
     try:
         transfer.paper_preset(a.paper)
         res_w, res_h = framing.parse_resolution(a.resolution) if a.resolution else (None, None)
     except ValueError as exc:
         raise UsageError(str(exc))
 
-    t0 = time.time()
+    say = say or log
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
-    log("loading %s" % vdb)
+    say("loading %s" % vdb)
     shading = {"paper": a.paper, "pigment_strength": a.pigment_strength}
     if a.paper_density is not None:
         shading["paper_density"] = a.paper_density
@@ -169,11 +186,11 @@ def run(a):
         ob, info = volumes.import_canvas(vdb, collection=scene.collection, **shading)
     except CanvasFileError as exc:
         raise UsageError(str(exc))
-    log("canvas: %s; grids: %s" % (info.describe(), ", ".join(g.name for g in ob.data.grids)))
+    say("canvas: %s; grids: %s" % (info.describe(), ", ".join(g.name for g in ob.data.grids)))
     resolution = framing.render_resolution(info.size_x, info.size_y, res_w, res_h)
     err = framing.aspect_error(info.size_x, info.size_y, *resolution)
     if err > 0.01:
-        log("warning: image aspect %dx%d differs from the sheet's %dx%d by %.1f%%"
+        say("warning: image aspect %dx%d differs from the sheet's %dx%d by %.1f%%"
             % (resolution + (info.size_x, info.size_y, err * 100.0)))
     kw = {}
     if a.sun_azimuth is not None:
@@ -193,37 +210,58 @@ def run(a):
     if a.layers:
         scene_setup.setup_layers(scene, ob)
         scene_setup.setup_composite(scene)
-    ext = os.path.splitext(out)[1].lower()
-    r = scene.render
-    _set_format(r.image_settings, FORMATS[ext])
-    r.use_file_extension = False
-    stem = os.path.join(os.path.dirname(out), ".%s.tmp-%d" % (
-        os.path.splitext(os.path.basename(out))[0], os.getpid()))
-    tmp = stem + ext
     # The post-filter stands in for a denoiser: denoised renders skip it
     # unless --smooth asks for it (docs/RENDERING.md, scripts/measure-denoise.py).
     smooth = (0.0 if denoise else postfilter.SMOOTH_VOXELS) if a.smooth is None else a.smooth
     sigma = postfilter.sigma_pixels(smooth, info.size_x, info.size_y, *resolution)
+    return Setup(scene=scene, ob=ob, info=info, resolution=resolution, step_rate=step_rate,
+                 denoise=denoise, smooth=smooth, sigma=sigma)
+
+
+def describe(a, setup):
+    """The log line of what renders: size, preset, samples, seed, denoising..."""
+    scene = setup.scene
+    return ("%dx%d, preset %s, paper %s, %d samples, seed %d, %d volume bounces, "
+            "step rate %.2f, %s%s (Cycles CPU, %d threads)"
+            % (setup.resolution[0], setup.resolution[1], a.preset, a.paper, a.samples, a.seed,
+               scene.cycles.volume_bounces, setup.step_rate,
+               "denoised (OpenImageDenoise, albedo + normal, prefilter %s)" % a.denoise_prefilter
+               if setup.denoise else "not denoised",
+               ", layers %s" % "/".join(scene["pencilvox_layers"]) if a.layers else "",
+               scene.render.threads))
+
+
+def run(a):
+    import bpy
+
+    out = os.path.abspath(a.output)
+    if not os.path.isdir(os.path.dirname(out)):
+        raise UsageError("output folder does not exist: %s" % os.path.dirname(out))
+    t0 = time.time()
+    setup = build_scene(a)
+    scene = setup.scene
+    ext = os.path.splitext(out)[1].lower()
+    r = scene.render
+    set_format(r.image_settings, FORMATS[ext])
+    r.use_file_extension = False
+    stem = os.path.join(os.path.dirname(out), ".%s.tmp-%d" % (
+        os.path.splitext(os.path.basename(out))[0], os.getpid()))
+    tmp = stem + ext
+    sigma, smooth = setup.sigma, setup.smooth
     if a.layers:
         sigma = 0.0   # the layers are written as rendered (the filter reads one image)
         if FORMATS[ext] == "OPEN_EXR":
-            _set_format(r.image_settings, "OPEN_EXR_MULTILAYER", depth="32")
+            set_format(r.image_settings, "OPEN_EXR_MULTILAYER", depth="32")
     # With a filter, Cycles writes a linear float EXR that is filtered and then
     # saved through the scene's view transform and format.
     raw = stem + ".raw.exr" if sigma > 0 else tmp
     if sigma > 0:
-        _set_format(r.image_settings, "OPEN_EXR", depth="32")
+        set_format(r.image_settings, "OPEN_EXR", depth="32")
     r.filepath = raw
     if a.save_blend:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(a.save_blend), check_existing=False)
         log("saved scene %s" % os.path.abspath(a.save_blend))
-    log("rendering %dx%d, preset %s, paper %s, %d samples, seed %d, %d volume bounces, "
-        "step rate %.2f, %s%s (Cycles CPU, %d threads)"
-        % (resolution[0], resolution[1], a.preset, a.paper, a.samples, a.seed,
-           scene.cycles.volume_bounces, step_rate,
-           "denoised (OpenImageDenoise, albedo + normal, prefilter %s)" % a.denoise_prefilter
-           if denoise else "not denoised",
-           ", layers %s" % "/".join(scene["pencilvox_layers"]) if a.layers else "", r.threads))
+    log("rendering " + describe(a, setup))
     t1 = time.time()
     try:
         try:
@@ -235,7 +273,7 @@ def run(a):
             raise RuntimeError("render failed: Blender wrote no image (%s)" % ", ".join(result))
         if sigma > 0:
             log("reconstruction filter: Gaussian of %.2f voxel = %.2f px" % (smooth, sigma))
-            _filter_and_save(scene, raw, tmp, sigma, FORMATS[ext])
+            filter_and_save(scene, raw, tmp, sigma, FORMATS[ext])
         os.replace(tmp, out)
     finally:
         _remove(tmp)
@@ -246,7 +284,7 @@ def run(a):
     return 0
 
 
-def _set_format(settings, fmt, depth=None):
+def set_format(settings, fmt, depth=None):
     if hasattr(settings, "media_type"):
         # 5.0: the formats are grouped by media type; OPEN_EXR_MULTILAYER is
         # offered only under MULTI_LAYER_IMAGE, the others under IMAGE.
@@ -261,7 +299,7 @@ def _set_format(settings, fmt, depth=None):
             settings.color_depth = "8"
 
 
-def _filter_and_save(scene, raw, dst, sigma, fmt):
+def filter_and_save(scene, raw, dst, sigma, fmt):
     """Blur the linear EXR ``raw`` (core/postfilter.py) and save it like a render."""
     import bpy
     import numpy as np
@@ -277,7 +315,7 @@ def _filter_and_save(scene, raw, dst, sigma, fmt):
         img = bpy.data.images.new("pencilvox-filtered", w, h, alpha=True, float_buffer=True)
         img.colorspace_settings.name = src.colorspace_settings.name
         img.pixels.foreach_set(px.ravel())
-        _set_format(scene.render.image_settings, fmt)
+        set_format(scene.render.image_settings, fmt)
         img.save_render(dst, scene=scene)
     finally:
         bpy.data.images.remove(src)

@@ -510,7 +510,7 @@ def setup_layers(scene, canvas_ob, passes=True):
 COMPOSITE_GROUP = "Pencilvox Layers"
 
 
-def _composite_tree(scene):
+def composite_tree(scene):
     """(node tree, the socket its final image goes to), emptied, in either compositor API.
 
     Blender 5.0 dropped ``scene.node_tree`` and the Composite node: the
@@ -549,7 +549,7 @@ def _alpha_over_inputs(node):
 
 def setup_composite(scene, background=(0.0, 0.0, 0.0)):
     """Compositor: Scene, then Paper, then Pigment, alpha-over in that order."""
-    nt, final = _composite_tree(scene)
+    nt, final = composite_tree(scene)
     prev = None
     for n, name in enumerate((LAYER_SCENE, LAYER_PAPER, LAYER_PIGMENT)):
         rl = nt.nodes.new("CompositorNodeRLayers")

@@ -28,6 +28,31 @@ class VolumeLoadError(CanvasFileError):
     """Blender could not load the grids of a .vdb (message from grids.error_message)."""
 
 
+def bundled_site_packages():
+    """The site-packages of the Python that ships with this Blender (where
+    Blender 4+ keeps its ``openvdb`` and ``OpenImageIO`` modules), or None."""
+    site = os.path.join(bpy.utils.system_resource('PYTHON'), "lib",
+                        "python%d.%d" % sys.version_info[:2], "site-packages")
+    return site if os.path.isdir(site) else None
+
+
+def _import_bundled(name):
+    """``import name``, from Blender's own site-packages when not on sys.path; None if absent."""
+    import importlib
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        site = bundled_site_packages()
+        if site is None:
+            return None
+        if site not in sys.path:
+            sys.path.append(site)
+        try:
+            return importlib.import_module(name)
+        except ImportError:
+            return None
+
+
 def ensure_openvdb_module():
     """Make OpenVDB's Python module importable as ``pyopenvdb`` (core/canvas_info.py).
 
@@ -40,19 +65,18 @@ def ensure_openvdb_module():
         return
     except ImportError:
         pass
-    try:
-        import openvdb
-    except ImportError:
-        site = os.path.join(bpy.utils.system_resource('PYTHON'), "lib",
-                            "python%d.%d" % sys.version_info[:2], "site-packages")
-        if not os.path.isdir(site):
-            return          # canvas_info reports the missing module
-        sys.path.append(site)
-        try:
-            import openvdb
-        except ImportError:
-            return
-    sys.modules.setdefault("pyopenvdb", openvdb)
+    openvdb = _import_bundled("openvdb")
+    if openvdb is not None:         # else canvas_info reports the missing module
+        sys.modules.setdefault("pyopenvdb", openvdb)
+
+
+def ensure_oiio_module():
+    """Make ``import OpenImageIO`` work (core/print_tiles.py reads and writes
+    EXR with it): Debian's python3-openimageio in 3.4, the copy in Blender's
+    own site-packages in 4.5 and 5.0.  Raises RuntimeError if there is none."""
+    if _import_bundled("OpenImageIO") is None:
+        raise RuntimeError("this Blender %s has no OpenImageIO Python module (Debian: apt-get install "
+                           "python3-openimageio)" % bpy.app.version_string)
 
 
 def _load_grids(vol, filepath):
