@@ -357,6 +357,12 @@ def final_image(merged, settings, path, denoise, view_layer):
     rgba = np.stack([merged[n] for n in names], axis=-1)
     dn = settings.get("denoise")
     if dn and layer in dn["layers"] and denoise:
+        if pt.half_floats(rgba[..., :3]):
+            log("warning: the tiles' Combined pass is in half floats: Blender's Grease Pencil render step ran "
+                "over it (a Grease Pencil object in the render, such as a Pencilvox drawing's hidden guides, in "
+                "Blender 4.5 and 5.0), which a single render does after its denoising and the tiles before "
+                "it: the denoised print will differ from the single render by up to two half-float steps "
+                "(measured 4e-4 at most); without Grease Pencil in the view layer (View Layer > Filter) it is exact")
         t0 = time.time()
         passes = {p: pt.combined_channels(merged, layer, p) for p in DENOISE_PASSES[dn["input_passes"]]}
         rgba[..., :3] = oidn_denoise(rgba, {p: np.stack([merged[n] for n in c], axis=-1)

@@ -221,3 +221,12 @@ def test_read_exr_reads_every_part(tmp_path):
     w, h, ch = pt.read_exr(path)
     assert (w, h) == (4, 3) and sorted(ch) == ["L.Combined.Z", "L.Depth.Z"]
     assert np.array_equal(ch["L.Depth.Z"], 2 * a[..., 0])
+
+
+def test_half_floats_marks_a_pass_written_back_in_half():
+    rng = np.random.default_rng(2)
+    a = rng.random((20, 30)).astype(np.float32)
+    assert not pt.half_floats(a)
+    assert pt.half_floats(a.astype(np.float16).astype(np.float32))
+    assert not pt.half_floats(np.ones((4, 4), np.float32))      # all 0 / 1 says nothing
+    assert not pt.half_floats(np.zeros((0,), np.float32))

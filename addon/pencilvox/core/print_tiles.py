@@ -428,6 +428,18 @@ def combined_channels(channels: Dict[str, "object"], layer: str, pass_name: str 
     return []
 
 
+def half_floats(a) -> bool:
+    """Whether every value of ``a`` is a half float (and some are not 0 or 1):
+    the mark of Blender's Grease Pencil render step, which writes the Combined
+    pass back in half floats."""
+    import numpy as np
+    a = np.asarray(a, np.float32)
+    if a.size == 0 or np.isin(a, (0.0, 1.0)).all():
+        return False
+    with np.errstate(over="ignore"):
+        return bool((a.astype(np.float16).astype(np.float32) == a).all())
+
+
 def layers_of(channels: Dict[str, "object"]) -> List[str]:
     """The view layers of a merged image's channel names ('Layer.Pass.C'), in order."""
     out = []
