@@ -33,15 +33,19 @@ How commands are rewritten before they run:
    ARGS `--cli ... --module-dir ... -k preview`, `--paper ...` white,
    `.venvs/bpy-X` bpy-4.5;
 2. inputs: a command that reads `pumpkin.vdb`, `canvas.vdb`, `file.vdb`,
-   `paper.vdb`, `doc.json` or `examples/pumpkin/pumpkin.json` (a name not
-   after `-o`) gets a small one of that name: the pumpkin's document scaled
-   to a 124 x 77 sheet, drawn with the real CLI (paper.vdb: a 64 x 48 small
-   sheet);
+   `paper.vdb`, `doc.json`, `examples/pumpkin/pumpkin.json` or `print.blend`
+   (a name not after `-o`, `--output` or `--save-blend`) gets a small one of
+   that name: the pumpkin's document scaled to a 124 x 77 sheet, drawn with
+   the real CLI (paper.vdb: a 64 x 48 small sheet; print.blend: the small
+   pumpkin's scene at 64 x 40, 2 samples, saved by `render_tiles.py
+   --save-blend` in Debian's Blender);
 3. renders: `pencilvox` (on PATH, as $P, $PENCILVOX for the example
    scripts, or build/native/cli/pencilvox) is tests/docs/pencilvox_small.py
    in front of the real CLI: `render` at 2 samples and 64 pixels wide (a
    resolution asked for is then restored by scaling the image); Blender's
-   `batch_render.py` commands get `--samples 2 --resolution 64x48`;
+   `batch_render.py` commands get `--samples 2 --resolution 64x48`, and
+   `render_tiles.py` commands have theirs lowered to those (a .blend or a
+   merge takes none);
 4. test suites run under their own ctest tests: a `pytest` command or a
    `blender_tests/.../run.py` one only collects (`--collect-only`), which
    checks its paths, options and imports.
@@ -90,6 +94,9 @@ SKIP = {
     "blender --command extension install-file -r user_default -e build/pencilvox-extension.zip":
         "needs a Blender 4.2+ binary (Debian's is 3.4; the bpy modules have none) and installs into the user's own "
         "profile; blender_tests/test_install_extension.py installs the zip the same way into a temporary one",
+    "blender -b --factory-startup --python addon/pencilvox/render_tiles.py -- --merge print.png --output tiles":
+        "merges the tiles of the farm jobs before it, which a fresh workspace has not; the one-machine command "
+        "(--tile all ... --merge) and blender_tests/test_print_tiles.py run the merge",
 }
 
 PROGRAM = re.compile(r"^(?:[A-Z_][A-Z0-9_]*=\S+\s+)*(pencilvox|\$P|build/native/cli/pencilvox|bash\s+(?:scripts|examples)/\S+"
@@ -98,8 +105,9 @@ BLOCK_ONLY = re.compile(r"^(?:[A-Z_][A-Z0-9_]*=\S+\s+)*scripts/\S+")
 ASSIGNMENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*=\S*$")
 PLACEHOLDERS = {"WxH": "64x48", "N": "2", "E": "10", "A": "30", "DEG": "10", "R": "1", "S": "1", "PATH": "blender",
                 "EXPR": "preview", "ARGS": "--cli build/native/cli/pencilvox --module-dir build/native/python -k preview"}
-SMALL_INPUTS = ("pumpkin.vdb", "canvas.vdb", "file.vdb", "paper.vdb", "doc.json", "examples/pumpkin/pumpkin.json")
-OUTPUT_FLAGS = ("-o", "--output")
+SMALL_INPUTS = ("pumpkin.vdb", "canvas.vdb", "file.vdb", "paper.vdb", "doc.json", "examples/pumpkin/pumpkin.json",
+                "print.blend")
+OUTPUT_FLAGS = ("-o", "--output", "--save-blend")
 
 
 class Command:
@@ -222,9 +230,10 @@ def open_synopsis(text):
 def rewrite(cmd, wrapper):
     text = open_synopsis(cmd.text)
     text = re.sub(r"^build/native/cli/pencilvox(?=\s)", str(wrapper), text)
-    if "batch_render.py" in text:
+    if "batch_render.py" in text or "render_tiles.py" in text:
         text = re.sub(r"--samples \S+", "--samples 2", text)
         text = re.sub(r"--resolution \S+", "--resolution 64x48", text)
+    if "batch_render.py" in text:
         text += "" if "--samples" in text else " --samples 2"
         text += "" if "--resolution" in text else " --resolution 64x48"
     if re.search(r"-m pytest\b", text):
@@ -262,9 +271,13 @@ def small_inputs(tmp_path_factory):
     subprocess.run([str(CLI), "-q", "draw", str(d / "pumpkin.json"), "-o", str(d / "pumpkin.vdb")], check=True)
     subprocess.run([str(CLI), "-q", "paper", "--preset", "small", "--size", "64x48", "-o", str(d / "paper.vdb")],
                    check=True)
+    subprocess.run(["blender", "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "--python",
+                    str(ROOT / "addon/pencilvox/render_tiles.py"), "--", "--vdb", str(d / "pumpkin.vdb"),
+                    "--resolution", "64x40", "--samples", "2", "--save-blend", str(d / "print.blend")],
+                   check=True, capture_output=True)
     return {"pumpkin.vdb": d / "pumpkin.vdb", "canvas.vdb": d / "pumpkin.vdb", "file.vdb": d / "pumpkin.vdb",
             "paper.vdb": d / "paper.vdb", "doc.json": d / "pumpkin.json",
-            "examples/pumpkin/pumpkin.json": d / "pumpkin.json"}
+            "examples/pumpkin/pumpkin.json": d / "pumpkin.json", "print.blend": d / "print.blend"}
 
 
 def workspace(tmp):
