@@ -182,10 +182,19 @@ def test_blender_turns_edge_over_size_into_the_pixel_before(sheet, whole, tmp_pa
     assert got["naive"][:2] == (W - edge + 1, H)      # starts a pixel early
 
 
+# Blender 4.5's compositor Denoise node is not bit for bit Cycles' own
+# OpenImageDenoise call, even on a Render Layers node's passes in one render:
+# measured on this sheet (97 x 61, 96 x 64, 128 x 61) up to 2.3e-6, some 60
+# float32 steps, on nearly every pixel, though 0 on other images (96 x 61;
+# the saved drawing of workflow/test_print_tiles.py).  5.0.1: 0 on all of them.
+DENOISE_TOLERANCE = {(4, 5): 1e-5}
+
+
 def test_denoised_tiles_merge_into_the_denoised_single_render(sheet, tmp_path):
     """Tiles render noisy with the albedo and normal passes; the merge denoises
     the merged image with the compositor's OpenImageDenoise, set as Cycles
-    sets its own: the same floats as Cycles' denoised single render."""
+    sets its own: the same floats as Cycles' denoised single render in 5.0,
+    within DENOISE_TOLERANCE in 4.5."""
     if not scene_setup.oidn_available():
         pytest.skip("this Blender %s has no OpenImageDenoise (Debian's 3.4)" % bpy.app.version_string)
     scene, _s, _sig = _scene(sheet, tmp_path)
@@ -200,7 +209,11 @@ def test_denoised_tiles_merge_into_the_denoised_single_render(sheet, tmp_path):
     assert settings["postfilter_sigma_px"] == 0.0    # denoised: no post-filter (batch_render's rule)
     assert _max_diff(noisy, merged, rgba) == 0.0      # the merged noisy image is the noisy render
     _w, _h, final = pt.read_exr(str(tmp_path / "print.exr"))
-    assert max(float(np.abs(final[c] - dn[n]).max()) for c, n in zip("RGBA", rgba)) == 0.0
+    diff = max(float(np.abs(final[c] - dn[n]).max()) for c, n in zip("RGBA", rgba))
+    tolerance = DENOISE_TOLERANCE.get(tuple(bpy.app.version[:2]), 0.0)
+    print("denoised print vs the denoised single render in %s: max |difference| %.3g (allowed %g)"
+          % (bpy.app.version_string, diff, tolerance))
+    assert diff <= tolerance, "Blender %s: %g" % (bpy.app.version_string, diff)
 
 
 def _blender(*args, blend=None, timeout=300):
@@ -241,6 +254,25 @@ def test_farm_jobs_from_a_saved_scene_merge_exactly(sheet, whole, tmp_path):
     assert manifest["settings"]["source"]["kind"] == "blend"
     assert manifest["tile"]["border"]["min_x"] == pytest.approx(32.5 / 97)
     assert not [f for f in os.listdir(out) if ".tmp-" in f]
+
+
+def test_a_farm_job_without_the_canvas_refuses(sheet, tmp_path):
+    """A .blend keeps its canvas by path (relative to it): copied to a machine
+    without the .vdb, Cycles would render the volume as empty space without a
+    word, so the tile job refuses, naming the file."""
+    import shutil
+    blend = str(tmp_path / "print.blend")
+    p = _blender("--vdb", sheet, *RENDER, "--no-denoise", "--save-blend", blend)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    shutil.copyfile(blend, str(elsewhere / "print.blend"))
+    p = _blender("--tiles", "3x2", "--tile", "4", "--output", str(tmp_path / "tiles"),
+                 blend=str(elsewhere / "print.blend"))
+    assert p.returncode == 2, p.stdout[-2000:] + p.stderr[-2000:]
+    assert "pencilvox-tiles: error: the scene's canvas is missing here: volume" in p.stderr, p.stderr
+    assert "sheet.vdb" in p.stderr, p.stderr
+    assert not os.path.exists(str(tmp_path / "tiles"))
 
 
 def test_merge_refuses_tiles_of_another_render(sheet, tmp_path):

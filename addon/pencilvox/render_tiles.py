@@ -145,6 +145,25 @@ def open_scene(a):
     return scene, source, float(scene.get(SIGMA_KEY, 0.0))
 
 
+def missing_volume_files(scene):
+    """[(object name, path)] of the scene's rendered volume objects whose .vdb
+    is not there: a .blend keeps its canvas by path (relative to the .blend
+    when saved so), and Cycles would render such a volume as empty space
+    without a word."""
+    import bpy
+    out = []
+    for ob in scene.objects:
+        if ob.type != 'VOLUME' or ob.hide_render or not ob.data.filepath:
+            continue
+        vol = ob.data
+        if getattr(vol, "is_sequence", False):
+            continue        # a frame sequence: a path per frame, not checked here
+        path = os.path.abspath(bpy.path.abspath(vol.filepath, library=vol.library))
+        if not os.path.isfile(path):
+            out.append((ob.name, path))
+    return out
+
+
 def effective_size(scene):
     r = scene.render
     return r.resolution_x * r.resolution_percentage // 100, r.resolution_y * r.resolution_percentage // 100
@@ -435,8 +454,10 @@ def _menu_value(socket, identifier):
 def oidn_denoise(rgba, guides, dn, settings):
     """RGB of the merged image denoised with OpenImageDenoise through the
     compositor's Denoise node, set as Cycles sets its own filter (HDR, the
-    prefilter and quality, the same guide passes).  Measured in 4.5.17 and
-    5.0.1: the same floats as Cycles' own denoised render of the whole frame."""
+    prefilter and quality, the same guide passes).  Measured: in 5.0.1 the
+    same floats as Cycles' own denoised render of the whole frame; in 4.5.17
+    the node itself differs from Cycles' call on some images, by up to 2.3e-6
+    (blender_tests/test_print_tiles.py)."""
     import bpy
     from pencilvox import scene_setup
     if not scene_setup.oidn_available():
@@ -526,6 +547,11 @@ def run(a):
             except pt.TileError as exc:
                 raise UsageError(str(exc))
             grid = "%dx%d" % (cols, rows)
+            missing = missing_volume_files(scene)
+            if missing:
+                raise UsageError("the scene's canvas is missing here: %s (the .blend reads its canvas files by path: every "
+                                 "farm machine needs them at the same place, relative to the .blend if the path is)"
+                                 % "; ".join("volume %r reads %s" % m for m in missing))
             log("%d x %d in %s tiles; rendering %s" % (width, height, grid, ", ".join(map(str, indices))))
             settings = prepare_tiles(scene, sigma)
             render_tiles(scene, settings, source, cols, rows, indices, os.path.abspath(a.output))

@@ -38,7 +38,8 @@ How commands are rewritten before they run:
    that name: the pumpkin's document scaled to a 124 x 77 sheet, drawn with
    the real CLI (paper.vdb: a 64 x 48 small sheet; print.blend: the small
    pumpkin's scene at 64 x 40, 2 samples, saved by `render_tiles.py
-   --save-blend` in Debian's Blender);
+   --save-blend` in Debian's Blender, with the pumpkin.vdb it reads beside
+   it);
 3. renders: `pencilvox` (on PATH, as $P, $PENCILVOX for the example
    scripts, or build/native/cli/pencilvox) is tests/docs/pencilvox_small.py
    in front of the real CLI: `render` at 2 samples and 64 pixels wide (a
@@ -108,6 +109,8 @@ PLACEHOLDERS = {"WxH": "64x48", "N": "2", "E": "10", "A": "30", "DEG": "10", "R"
 SMALL_INPUTS = ("pumpkin.vdb", "canvas.vdb", "file.vdb", "paper.vdb", "doc.json", "examples/pumpkin/pumpkin.json",
                 "print.blend")
 OUTPUT_FLAGS = ("-o", "--output", "--save-blend")
+# Files a small input reads, copied beside it (print.blend keeps its canvas as //pumpkin.vdb).
+COMPANIONS = {"print.blend": ("pumpkin.vdb",)}
 
 
 class Command:
@@ -340,8 +343,9 @@ def test_command_runs(found, small_inputs, tmp_path):
     ws = workspace(tmp_path)
     setup, text = rewrite(cmd, ws / "bin" / "pencilvox")
     for name in inputs_named(text):
-        (ws / name).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(small_inputs[name], ws / name)
+        for n in (name, *COMPANIONS.get(name, ())):
+            (ws / n).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(small_inputs[n], ws / n)
     env = dict(os.environ, PATH="%s:%s" % (ws / "bin", os.environ.get("PATH", "")), PENCILVOX=str(ws / "bin/pencilvox"),
                PENCILVOX_REAL_CLI=str(CLI), PYTHONDONTWRITEBYTECODE="1")
     env.pop("BUILD_DIR", None)

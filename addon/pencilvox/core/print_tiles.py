@@ -36,7 +36,8 @@ learn differently than in the whole frame), so tiles render without them;
 OpenImageDenoise and the compositor work on the whole image, so tiles
 render noisy with the denoising passes (albedo, normal) and the merge
 denoises the merged image (the same OIDN filter, which gives Cycles' own
-denoised render exactly: measured in 4.5 and 5.0).
+denoised render exactly in 5.0, and within 2.3e-6 in 4.5, whose compositor
+Denoise node differs from Cycles' call by that on some images: measured).
 
 Files.  ``tile_stem`` names a tile's files: ``tile-3x2-4.exr`` (every pass
 of every view layer, float, lossless) and ``tile-3x2-4.json``, its manifest
