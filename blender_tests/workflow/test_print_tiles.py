@@ -56,6 +56,9 @@ def test_a_saved_drawing_renders_in_tiles_like_the_render_button(sheet, tmp_path
     from pencilvox.core import print_tiles as pt
     volumes.ensure_oiio_module()
     scene = sheet
+    if not grease_pencil and not hasattr(scene.view_layers[0], "use_grease_pencil"):
+        pytest.skip("Blender %s has no View Layer > Filter > Grease Pencil (4.0+): the drawing renders as in "
+                    "with_grease_pencil" % bpy.app.version_string)
     add_stroke(scene, "pencil", [(8, 12), (60, 40), (88, 20)], line_width=6)
     add_stroke(scene, "pencil", [(12, 52), (84, 50)], line_width=5, material=blue_material())
     assert bpy.ops.pencilvox.bake() == {'FINISHED'}
