@@ -56,9 +56,6 @@ constexpr float kScatterMargin = 2.f;
 // Paper generator: rods and knots of a fiber, and a disk, with their placements.
 constexpr std::size_t kBytesPerFiber = 1700;
 constexpr std::size_t kBytesPerDisk = 64;
-// OpenVDB's internal nodes above the leaves (16^3 and 32^3 children), per
-// grid; a Vec3s grid's node unions are twice as big.
-constexpr std::size_t kInternal1Bytes = 4096 * 8 + 1024, kInternal2Bytes = 32768 * 8 + 8192;
 
 std::size_t ceil_div(std::size_t a, std::size_t b) { return (a + b - 1) / b; }
 
@@ -250,27 +247,32 @@ MemoryEstimate estimate_memory(const Document& doc, const MemoryJob& job, std::s
     e.pigment = e.pigment > held ? e.pigment - held : 0;
   }
 
-  // Export, one grid at a time (io/vdb_stream_writer.h): the peak is the
-  // largest grid. The paper grid has a leaf per 8 x 8 x 8 block of the paper
-  // layers; each pigment grid, in each touched tile, 2 x 2 leaf columns over
-  // the layers its pigment reaches. The largest pigment grid is K's (or S's).
-  auto internal_nodes = [&](std::size_t z, std::size_t unit) {
-    return ceil_div(nx, 128) * ceil_div(ny, 128) * ceil_div(z, 128) * kInternal1Bytes * unit +
-           ceil_div(nx, 4096) * ceil_div(ny, 4096) * ceil_div(z, 4096) * kInternal2Bytes * unit;
-  };
+  // Export, one grid at a time and each leaf by leaf (io/streamed_grid.h):
+  // a grid holds each leaf's origin and mask (76 bytes; the paper's also its
+  // candidate origins and masks, the pigment's a per-tile copy) and a batch
+  // of 4096 leaf records at a time. The paper grid has a leaf per 8 x 8 x 8
+  // block of the paper layers; each pigment grid, in each touched tile,
+  // 2 x 2 leaf columns over the layers its pigment reaches.
+  constexpr std::size_t kStreamedLeafBytes = 76, kRecordBatch = 4096;
   const std::size_t paper_leaves = ceil_div(nx, 8) * ceil_div(ny, 8) * ceil_div(depth, 8);
-  // Leaves, the tree above them and the list of leaf blocks they are made in.
-  const std::size_t paper_grid = paper_leaves * (kVdbFloatLeafBytes + sizeof(void*)) + internal_nodes(depth, 1) +
-                                 ceil_div(nx, 8) * ceil_div(ny, 8) * 3 * sizeof(void*);
+  const std::size_t paper_grid =
+      paper_leaves * (12 + 64 + kStreamedLeafBytes) + std::min(paper_leaves, kRecordBatch) * kVdbFloatLeafBytes;
   std::size_t leaf_stacks = 0;  // leaf columns times their leaves in z, summed over the touched tiles
   for (std::size_t t = 0; t < s.touched.size(); ++t) {
     if (!s.touched[t]) continue;
     const double top = std::min<double>(e.size_z, shape.paper_depth + kStackBase + kBlockPerLoad * tile_load[t]);
     leaf_stacks += ceil_div(static_cast<std::size_t>(std::ceil(top)), 8) * (kTile / 8) * (kTile / 8);
   }
-  const std::size_t vec3_grid = leaf_stacks * (kVdbVec3LeafBytes + sizeof(void*)) + 2 * internal_nodes(e.size_z, 2);
+  const std::size_t vec3_grid =
+      leaf_stacks * 2 * kStreamedLeafBytes + std::min(leaf_stacks, kRecordBatch) * kVdbVec3LeafBytes;
   if (job.export_canvas) e.export_bytes = std::max(paper_grid, vec3_grid);
-  if (job.export_pigment) e.export_bytes = std::max(e.export_bytes, vec3_grid);
+  if (job.export_pigment) {
+    // A session's PigmentFileWriter keeps the records of every tile: the
+    // amount, K and S of each pigment voxel, 28 of the 36 bytes a tile
+    // holds per voxel of its window.
+    const std::size_t kept = e.pigment / kPigmentChannels * 7;
+    e.export_bytes = std::max(e.export_bytes, vec3_grid + kept);
+  }
 
   if (job.preview) {
     const std::size_t w = job.preview_width <= 0 ? nx : std::size_t(job.preview_width);

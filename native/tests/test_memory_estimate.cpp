@@ -30,8 +30,14 @@ TEST(MemoryEstimate, CountsTheTilesAStrokeReaches) {
   EXPECT_EQ(blank.tiles, 0u);
   EXPECT_EQ(blank.pigment, 0u);
   EXPECT_EQ(blank.paper, e.paper);
-  // The export holds one grid at a time: here the paper's is the largest.
-  EXPECT_EQ(e.export_bytes, blank.export_bytes);
+  // The export streams each grid leaf by leaf (io/streamed_grid.h): it holds
+  // a batch of leaf records and each leaf's mask, not a sheet of leaves.
+  EXPECT_GE(e.export_bytes, blank.export_bytes);
+  EXPECT_LT(e.export_bytes, blank.export_bytes + 6 * 4 * 76 * 4);  // 6 tiles of 2 x 2 leaf columns, a few deep
+  // On a big sheet, a small share of its paper: a blank A4 at 0.04 mm.
+  const MemoryEstimate a4 = estimate_memory(parse_document(
+      R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-1", "size": [5250, 7425], "voxel_size_mm": 0.04}})"));
+  EXPECT_LT(a4.export_bytes, a4.paper / 10);
 }
 
 TEST(MemoryEstimate, WateringAddsTilesOnlyWhereItMeetsPigment) {

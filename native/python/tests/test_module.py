@@ -149,3 +149,29 @@ def test_watering_moves_soluble_pigment_and_its_medium(tmp_path):
     pv.write_pigment_vdb(wet, pigment_only)
     assert {g["name"] for g in pv.list_grids(pigment_only)} == \
         {"pigment", "pigment_k", "pigment_s"}
+
+
+def test_a_sessions_pigment_writer_gives_the_whole_files_grids(tmp_path):
+    """PigmentFileWriter (the add-on's bakes) remakes only the tiles a stroke
+    changed; read back by pyopenvdb, each of its files is the one written whole."""
+    doc = dict(SMALL, pencils={"red": {"color": "#c0282d"}},
+               operations=[{"tool": "pencil", "pencil": "red", "points": [[20, 40], [200, 60]]}])
+    d = pv.draw(json.dumps(doc))
+    writer = pv.PigmentFileWriter()
+    session, whole = str(tmp_path / "session.vdb"), str(tmp_path / "whole.vdb")
+    for y in (None, 100, 130):
+        if y is not None:
+            pv.continue_drawing(d, json.dumps({"format": "pencilvox.drawing/1", "pencils": {"red": {"color": "#c0282d"}},
+                                               "operations": [{"tool": "pencil", "pencil": "red",
+                                                               "points": [[30, y], [220, y + 10]]}]}))
+        writer.write(d, session)
+        pv.write_pigment_vdb(d, whole)
+        for name in ("pigment", "pigment_k", "pigment_s"):
+            a, b = vdb.read(session, name), vdb.read(whole, name)
+            assert a.activeVoxelCount() == b.activeVoxelCount() > 0
+            lo, hi = b.evalActiveVoxelBoundingBox()
+            shape = tuple(h - l + 1 for l, h in zip(lo, hi)) + ((3,) if name != "pigment" else ())
+            x, y_ = np.zeros(shape, np.float32), np.zeros(shape, np.float32)
+            a.copyToArray(x, ijk=lo)
+            b.copyToArray(y_, ijk=lo)
+            assert np.array_equal(x, y_), name
