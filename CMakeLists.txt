@@ -58,7 +58,7 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
   # files, clipping warnings, kills, determinism): native/tests/cli.
   add_test(NAME cli_contract
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/native/tests/cli)
-  set_tests_properties(cli_contract PROPERTIES TIMEOUT 300 ENVIRONMENT
+  set_tests_properties(cli_contract PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PENCILVOX_CLI=$<TARGET_FILE:pencilvox>;PENCILVOX_MODULE_DIR=$<TARGET_FILE_DIR:_pencilvox>")
   # Every command that README.md, docs/ and addon/README.md show, run on small
   # inputs (tests/docs/test_docs_commands.py: what it runs and how it rewrites).

@@ -14,11 +14,12 @@ import math
 import bpy
 
 from .core import drawing_doc as dd
-from .core import framing, gp_strokes, transfer
+from . import native
+from .core import framing, gp_strokes, sheet_memory, transfer
 
 PAPER_ITEMS = [(key,) + transfer.PAPER_LABELS[key] for key in transfer.PAPER_PRESETS]
 PRESET_ITEMS = framing.PRESET_LABELS   # data/render_options.json
-SHEET_PRESET_ITEMS = [(name, label, "%s. Sets the sheet to %d x %d voxels" % (desc, size[0], size[1]))
+SHEET_PRESET_ITEMS = [(name, label, sheet_memory.preset_tooltip(native(), name, size, desc))
                       for name, label, size, desc in dd.PAPER_PRESETS]
 PRESET_SIZES = {name: tuple(size) for name, _label, size, _desc in dd.PAPER_PRESETS}
 _VOXEL = dd.SHEET_FIELDS["voxel_size_mm"]        # the document's range is the panel's
@@ -48,8 +49,9 @@ def _sheet_changed(self, context):
 
 def _sheet_preset_chosen(self, context):
     # A preset is a texture made for its sheet size: choosing it applies the
-    # size its tooltip gives (the artist can change the size after).
+    # size and voxel size its tooltip gives (the artist can change them after).
     self.size_x, self.size_y = PRESET_SIZES[self.preset]
+    self.voxel_size_mm = dd.PRESET_VOXEL_SIZES[self.preset]
 
 
 def _float_fields(fields, prefix_doc):

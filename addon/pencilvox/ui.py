@@ -11,7 +11,8 @@ Pencilvox       draw on the sheet, tool buttons, Bake / Preview / Render, status
 """
 import bpy
 
-from . import bake, drawing
+from . import bake, drawing, native
+from .core import sheet_memory
 from .core import gp_strokes as gs
 from .gpencil import api as gp
 
@@ -130,6 +131,11 @@ class PENCILVOX_PT_paper(_Panel, bpy.types.Panel):
         row = layout.row()
         row.alignment = 'RIGHT'
         row.label(text="%.1f x %.1f mm" % (sh.size_x * sh.voxel_size_mm, sh.size_y * sh.voxel_size_mm))
+        need = sheet_memory.blank_bake_bytes(native(), sh.preset, (sh.size_x, sh.size_y), sh.depth, sh.voxel_size_mm)
+        if need is not None:
+            row = layout.row()
+            row.alignment = 'RIGHT'
+            row.label(text="Blank sheet: about %s to bake" % sheet_memory.in_words(need), icon='MEMORY')
         layout.prop(sh, "depth")
         layout.prop(sh, "seed")
         # Full width: the looks' names do not fit the split layout's value column.

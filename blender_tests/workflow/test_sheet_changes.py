@@ -2,6 +2,8 @@
 """Changing the voxel size or the sheet's size after drawing: the strokes stay
 where they are on the paper, in millimetres (positions and widths), whether or
 not Draw on the Sheet is pressed again; the sheet's outline follows the sheet."""
+import re
+
 import bpy
 import pytest
 
@@ -101,8 +103,15 @@ def test_choosing_a_preset_applies_its_size(addon):
     for name, _label, size, _desc in dd.PAPER_PRESETS:
         sh.preset = name
         assert (sh.size_x, sh.size_y) == tuple(size), name
+        assert sh.voxel_size_mm == pytest.approx(dd.PRESET_VOXEL_SIZES[name]), name
         item = sh.bl_rna.properties["preset"].enum_items[name]
-        assert item.description.endswith("Sets the sheet to %d x %d voxels" % tuple(size))
+        # The sheet it sets and, from the native memory guard, what its blank bake needs.
+        assert "Sets the sheet to %d x %d voxels of %g mm" % (tuple(size) + (dd.PRESET_VOXEL_SIZES[name],)) \
+            in item.description
+        assert re.search(r"a blank bake needs about \d+(\.\d)? (MiB|GiB)$", item.description), item.description
+    sh.preset = "a4"
+    assert (sh.size_x, sh.size_y, round(sh.voxel_size_mm, 3)) == (5250, 7425, 0.04)
+    assert round(sh.size_x * sh.voxel_size_mm) == 210 and round(sh.size_y * sh.voxel_size_mm) == 297
     assert sh.bl_rna.properties["size_x"].subtype == 'NONE'
     assert properties.PRESET_SIZES["table1-1"] == (2048, 1536)
 

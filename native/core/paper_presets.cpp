@@ -128,6 +128,7 @@ Tables parse() {
     p.params.preset = p.name;
     p.params.size_x = entry.at("size").at(0).get<int>();
     p.params.size_y = entry.at("size").at(1).get<int>();
+    if (entry.contains("voxel_size_mm")) p.params.voxel_size_mm = entry.at("voxel_size_mm").get<double>();
     // value() returns a copy: keep it alive for the loop over its items.
     const Json pulp = entry.value("pulp", Json::object()), talc = entry.value("talc", Json::object());
     for (const auto& [key, value] : pulp.items())

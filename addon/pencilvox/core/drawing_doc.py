@@ -34,6 +34,7 @@ def _field_tuple(f):
 
 # name, label, sheet size of the preset, description (docs/DOCUMENT.md)
 PAPER_PRESETS = [(p["name"], p["label"], tuple(p["size"]), p["description"]) for p in _PAPER["presets"]]
+
 PRESET_NAMES = [p[0] for p in PAPER_PRESETS]
 DEFAULT_PRESET = _PAPER["default_preset"]
 # Editable fiber (pulp) and talc parameters: key, label, default (the
@@ -42,6 +43,9 @@ FIBER_FIELDS = [_field_tuple(f) for f in _PAPER["pulp_fields"]]
 TALC_FIELDS = [_field_tuple(f) for f in _PAPER["talc_fields"]]
 # The sheet's fields as the document checks them: key -> the field.
 SHEET_FIELDS = {f["key"]: f for f in _PAPER["sheet_fields"]}
+# The voxel size a preset sets (the paper sizes A6 to A3), else the sheet's default.
+PRESET_VOXEL_SIZES = {p["name"]: p.get("voxel_size_mm", SHEET_FIELDS["voxel_size_mm"]["default"])
+                      for p in _PAPER["presets"]}
 
 # Curtis et al. 1997 (ARCHITECTURE 5): K and S per unit pigment amount.
 PIGMENTS = {p["name"]: (tuple(p["k"]), tuple(p["s"])) for p in facts.load("pigments")["pigments"]}
@@ -293,7 +297,7 @@ def paper_settings(paper: Dict) -> Dict:
     talc_keys = {f[0] for f in TALC_FIELDS}
     return {"preset": preset, "size": tuple(paper.get("size", size)),
             "depth": paper.get("depth", SHEET_FIELDS["depth"]["default"]),
-            "voxel_size_mm": paper.get("voxel_size_mm", SHEET_FIELDS["voxel_size_mm"]["default"]),
+            "voxel_size_mm": paper.get("voxel_size_mm", PRESET_VOXEL_SIZES.get(preset, SHEET_FIELDS["voxel_size_mm"]["default"])),
             "fibers": {k: v for k, v in paper.get("pulp", {}).items() if k in fiber_keys} or None,
             "talc": {k: v for k, v in paper.get("talc", {}).items() if k in talc_keys} or None}
 
