@@ -332,24 +332,32 @@ def _remove(path):
         pass
 
 
-def main(argv=None):
-    args = script_args(sys.argv if argv is None else argv)
+def run_script(prog, args, parse, run, bad_input=(UsageError,), before_run=None):
+    """A batch script's exit code, as the CLI's: 0, EXIT_BAD_INPUT with one
+    line naming the problem in the user's options, EXIT_FAILURE with one line
+    for anything inside Blender."""
     try:
-        a = parse_args(args)
+        a = parse(args)
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
-    except UsageError as exc:
-        print("%s: error: %s" % (PROG, exc), file=sys.stderr, flush=True)
+    except bad_input as exc:
+        print("%s: error: %s" % (prog, exc), file=sys.stderr, flush=True)
         return EXIT_BAD_INPUT
-    _ensure_package_importable()
+    if before_run is not None:
+        before_run()
     try:
         return run(a)
-    except UsageError as exc:
-        print("%s: error: %s" % (PROG, exc), file=sys.stderr, flush=True)
+    except bad_input as exc:
+        print("%s: error: %s" % (prog, exc), file=sys.stderr, flush=True)
         return EXIT_BAD_INPUT
     except Exception as exc:  # anything inside Blender: one line, code 1
-        print("%s: error: %s: %s" % (PROG, type(exc).__name__, exc), file=sys.stderr, flush=True)
+        print("%s: error: %s: %s" % (prog, type(exc).__name__, exc), file=sys.stderr, flush=True)
         return EXIT_FAILURE
+
+
+def main(argv=None):
+    return run_script(PROG, script_args(sys.argv if argv is None else argv), parse_args, run,
+                      before_run=_ensure_package_importable)
 
 
 if __name__ == "__main__":

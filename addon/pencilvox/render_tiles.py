@@ -51,8 +51,6 @@ from pencilvox.batch_render import UsageError            # noqa: E402
 from pencilvox.core import facts, print_tiles as pt      # noqa: E402
 
 PROG = "pencilvox-tiles"
-EXIT_BAD_INPUT = 2
-EXIT_FAILURE = 1
 # batch_render options that only mean something for a canvas set up here (--vdb)
 # and are not also options of the merge or of a .blend.
 BLEND_OK = {"--no-denoise", "--save-blend"}
@@ -561,22 +559,8 @@ def run(a):
 
 
 def main(argv=None):
-    args = batch_render.script_args(sys.argv if argv is None else argv, script=__file__)
-    try:
-        a = parse_args(args)
-    except SystemExit as exc:  # --help
-        return int(exc.code or 0)
-    except UsageError as exc:
-        print("%s: error: %s" % (PROG, exc), file=sys.stderr, flush=True)
-        return EXIT_BAD_INPUT
-    try:
-        return run(a)
-    except (UsageError, pt.TileError) as exc:
-        print("%s: error: %s" % (PROG, exc), file=sys.stderr, flush=True)
-        return EXIT_BAD_INPUT
-    except Exception as exc:  # anything inside Blender: one line, code 1
-        print("%s: error: %s: %s" % (PROG, type(exc).__name__, exc), file=sys.stderr, flush=True)
-        return EXIT_FAILURE
+    return batch_render.run_script(PROG, batch_render.script_args(sys.argv if argv is None else argv, script=__file__),
+                                   parse_args, run, bad_input=(UsageError, pt.TileError))
 
 
 if __name__ == "__main__":
