@@ -47,8 +47,11 @@ ROWS = [
      "budget": "<= 2 s, peak RSS <= 2 GB", "bench": r"^BM_PumpkinPencilPass\b", "time": 2.0, "rss": 2048},
     {"work": "52 watering strokes of width 30, kernel 60", "budget": "<= 1 s",
      "bench": r"Watering52", "time": 1.0},
-    {"work": "one stroke applied and re-exported on a 1024 x 1024 sheet", "budget": "<= 150 ms",
-     "bench": r"^BM_OneStrokeAndExport1024\b", "time": 0.150},
+    {"work": "one stroke applied and re-exported on a 1024 x 1024 sheet", "budget": "<= 50 ms",
+     "bench": r"^BM_OneStrokeAndExport1024\b", "time": 0.050},
+    {"work": "the same on the A4 sheet, 5250 x 7425 at 0.04 mm (ratio to 1024 x 1024 in the same run: "
+             "the benchmark's `ratio`, <= 1.3)", "budget": "<= 50 ms",
+     "bench": r"^BM_OneStrokeAndExportA4\b", "time": 0.050},
     {"work": "native preview 800 x 600 of the pumpkin", "budget": "<= 0.3 s",
      "bench": r"^BM_PumpkinPreview800x600\b", "time": 0.3},
     {"work": "Cycles 800 x 600 of the pumpkin, %d samples" % CYCLES_SAMPLES, "budget": "<= 120 s",

@@ -88,8 +88,8 @@ static void BM_OneStrokeAndExport1024(benchmark::State& state) {
 }
 BENCHMARK(BM_OneStrokeAndExport1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-// The A4 sheet, and in the same run the 1024 x 1024 one stroke for stroke:
-// ratio = A4 / 1024 (budget <= 1.3).
+// The A4 sheet (its time is the benchmark's), and in the same run the
+// 1024 x 1024 one stroke for stroke: ratio = A4 / 1024 (budget <= 1.3).
 static void BM_OneStrokeAndExportA4(benchmark::State& state) {
   Session a4(kSheetA4), small(kSheet1024);
   using Clock = std::chrono::steady_clock;
@@ -100,6 +100,7 @@ static void BM_OneStrokeAndExportA4(benchmark::State& state) {
     const auto t1 = Clock::now();
     small.stroke();
     t_a4 += t1 - t0, t_small += Clock::now() - t1;
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());  // the A4 stroke's time is the row's
   }
   const double n = double(state.iterations());
   state.counters["a4_ms"] = std::chrono::duration<double, std::milli>(t_a4).count() / n;
@@ -107,7 +108,7 @@ static void BM_OneStrokeAndExportA4(benchmark::State& state) {
   state.counters["ratio"] = double(t_a4.count()) / double(t_small.count());
   state.counters["pigment_file_KiB"] = double(std::filesystem::file_size(a4.path)) / 1024;
 }
-BENCHMARK(BM_OneStrokeAndExportA4)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->MinTime(2);
+BENCHMARK(BM_OneStrokeAndExportA4)->Unit(benchmark::kMillisecond)->UseManualTime()->MinTime(2);
 
 // Its parts, to see which one a change moves: the stroke, and the pigment
 // file written whole (as the CLI's --pigment-output does, with no writer).
