@@ -113,6 +113,15 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
             --swatch 48 --samples 16 --work ${PROJECT_BINARY_DIR}/colour_chart_test
             --hold mean=2,max=5,chosen=5,hue=12)
   set_tests_properties(colour_chart PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # The figure gallery's script (scripts/make-figures.py, docs/FIGURES.md) in
+  # its --quick smoke run, so that it cannot rot: every figure's canvas drawn
+  # on a sheet 16 times smaller, previewed and rendered by Cycles in bpy 4.5
+  # at 64 px and 2 samples, and every fact it prints present (about a minute).
+  add_test(NAME make_figures_quick
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make-figures.py --quick
+            --cli $<TARGET_FILE:pencilvox> --module-dir $<TARGET_FILE_DIR:_pencilvox>
+            --blender ${PROJECT_SOURCE_DIR}/.venvs/bpy-4.5/bin/python --work ${PROJECT_BINARY_DIR}/figures_quick_test)
+  set_tests_properties(make_figures_quick PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   # The same Blender tests in each Blender that PyPI ships as a Python module
   # (scripts/blenders/bpy-X.txt, installed into .venvs/bpy-X by
   # scripts/setup-blenders.sh), in background mode: blender_tests_bpy-4.5 ...
