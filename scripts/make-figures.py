@@ -33,11 +33,16 @@ this tree's addon/pencilvox/batch_render.py.
 It prints, per figure, the facts the paper quotes and ours beside them
 (Table 1's volume shares, volume sizes, stroke counts, times) and what we
 measure besides: pigment amounts, the watering's ledger and how it evens the
-pigment, the eraser's removal, and how far the preview and Cycles differ
-(CIEDE2000 of 8 x 8 pixel blocks over pigment and over bare paper). The
-images go to --out as figNN_preview.png and figNN_cycles.png (re-saved
-with at most 256 colours when a PNG would pass 300 KB; the measurements use
-the full renders in --work), every figure to --out/figures.json.
+pigment over the brushes' footprint (ARCHITECTURE 4.4's measures), the
+eraser's removal, and how far the preview and Cycles differ (CIEDE2000 of
+8 x 8 pixel blocks over pigment and over bare paper). The images go to --out
+as figNN_preview.png, figNN_cycles.png and figNN_detail.png (400 x 300
+columns of the preview at one pixel per column: the sheet's middle, the
+pumpkin's central lobe where 12b waters, the plant's leaf tip under the
+eraser), re-saved with at most 256 colours when a PNG would pass 300 KB (the
+measurements use the full renders in --work); every fact to
+--out/figures.json. A run with --only updates its figures there field by
+field, so `--only ... --no-cycles` re-measures and keeps the Cycles facts.
 
 --quick is a smoke run (ctest `make_figures_quick`): every figure on sheets
 shrunk 16 times, 64 pixels wide, 2 samples, into build/figures-quick; it
@@ -68,7 +73,12 @@ QUICK_SHRINK = 16      # --quick: sheets and strokes this many times smaller
 BLOCK = 8              # pixels per block edge of the preview / Cycles comparison
 PIGMENT_SHARE = 0.7    # of a block's columns holding pigment, for it to count as pigment
 MAX_PNG_BYTES = 300 * 1024
-DETAIL = (400, 300)    # columns of the bare sheets' one-pixel-per-column detail
+DETAIL = (400, 300)    # columns of each figure's one-pixel-per-column detail (preview)
+# Where the detail lies (its lower left column, on the full sheet): the pumpkin's
+# central lobe and its left neighbour, where the 52 waterings of 12b run over
+# red, orange and brown; the plant's leaf tip under the eraser pat (centred on
+# it); the bare sheets' middle.
+PUMPKIN_DETAIL_AT = (960, 480)
 
 # What the paper says (section 4 and Table 1), quoted beside our figures.
 PAPER = {
@@ -111,7 +121,8 @@ def run(cmd, env=None):
     t0 = time.time()
     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     if proc.returncode:
-        raise SystemExit("make-figures: failed (exit %d): %s\n%s" % (proc.returncode, " ".join(cmd), proc.stdout[-3000:]))
+        raise SystemExit("make-figures: failed (exit %d): %s\n%s" % (proc.returncode, " ".join(cmd),
+                                                                      proc.stdout[-3000:]))
     return proc.stdout, time.time() - t0
 
 
@@ -172,6 +183,22 @@ def canvases():
     out["plant_watered"] = (with_ops(water, water["operations"][n_pencil:]), "plant_pencil")
     out["plant_erased"] = (with_ops(erased, erased["operations"][n_water:]), "plant_watered")
     return out
+
+
+def detail_rect(name, docs, nx, ny, f):
+    """The detail's columns (x0, y0, w, h), y0 its lowest row (y up), on a sheet
+    of nx x ny columns drawn f times smaller than the figure's."""
+    w, h = min(DETAIL[0], nx), min(DETAIL[1], ny)
+    if name.startswith("pumpkin"):
+        cx, cy = PUMPKIN_DETAIL_AT[0] / f + w / 2, PUMPKIN_DETAIL_AT[1] / f + h / 2
+    elif name.startswith("plant"):
+        pat = [op for op in docs["plant_erased"][0]["operations"] if op["tool"] == "eraser"][-1]
+        cx, cy = pat["center"][0] / f, pat["center"][1] / f
+    else:
+        cx, cy = nx / 2, ny / 2
+    x0 = int(min(max(0, round(cx - w / 2)), nx - w))
+    y0 = int(min(max(0, round(cy - h / 2)), ny - h))
+    return x0, y0, w, h
 
 
 # --- measuring ---------------------------------------------------------------
@@ -255,22 +282,67 @@ def compare(prev_png, cyc_png, column_pigment):
     return out
 
 
-def evenness(before_cols, after_cols, before_vox, after_vox):
-    """How watering evens the pigment over the columns it changed: coefficient
-    of variation of the column amounts, and of the amounts of pigment voxels."""
+TILE = 16              # columns per edge of the tiles of the watering's grain measure
+
+
+def water_footprint(ops, nx, ny):
+    """The columns [x, y] within half a brush width of a wet-brush stroke's
+    polyline (its flat brush's footprint, round at the joints)."""
+    mask = np.zeros((nx, ny), dtype=bool)
+    for op in ops:
+        if op.get("tool") != "water":
+            continue
+        r = op["width"] / 2.0
+        pts = [np.array(p[:2], dtype=np.float64) for p in op["points"]]
+        for a, b in zip(pts, pts[1:] or pts):
+            x0, x1 = int(max(0, np.floor(min(a[0], b[0]) - r))), int(min(nx, np.ceil(max(a[0], b[0]) + r) + 1))
+            y0, y1 = int(max(0, np.floor(min(a[1], b[1]) - r))), int(min(ny, np.ceil(max(a[1], b[1]) + r) + 1))
+            if x0 >= x1 or y0 >= y1:
+                continue
+            X, Y = np.meshgrid(np.arange(x0, x1) + 0.5, np.arange(y0, y1) + 0.5, indexing="ij")
+            d = b - a
+            t = np.clip(((X - a[0]) * d[0] + (Y - a[1]) * d[1]) / max(float(d @ d), 1e-12), 0.0, 1.0)
+            mask[x0:x1, y0:y1] |= (X - a[0] - t * d[0]) ** 2 + (Y - a[1] - t * d[1]) ** 2 <= r * r
+    return mask
+
+
+def evenness(before_cols, after_cols, before_vox, after_vox, footprint=None):
+    """How watering evens the pigment, or the eraser lifts it, over its columns
+    (the brushes' footprint when given, else the columns it changed):
+    coefficient of variation of the column amounts, of the amounts of pigment
+    voxels, and of the column amounts within TILE x TILE tiles (the grain
+    without the drawing's large-scale shading: the tiles wholly inside the
+    footprint and drawn, a mean column pigment of 0.2 or more, before). With
+    the footprint these are native/bench/bench_watering.cpp's measures
+    (ARCHITECTURE 4.4)."""
     changed = np.abs(after_cols - before_cols) > 1e-6
     out = {"changed_columns": int(changed.sum())}
     if not changed.any():
         return out
+    nx, ny = changed.shape
+    if footprint is None:
+        footprint = changed
+    out["footprint_columns"] = int(footprint.sum())
+    tx, ty = nx // TILE, ny // TILE
+    cut = (slice(0, tx * TILE), slice(0, ty * TILE))
+
+    def tiles(a):
+        return a[cut].reshape(tx, TILE, ty, TILE).transpose(0, 2, 1, 3).reshape(tx, ty, TILE * TILE)
+
+    inside = tiles(footprint).all(axis=2) & (tiles(before_cols).mean(axis=2) >= 0.2)
+    out["tiles"] = int(inside.sum())
     for name, cols, vox in (("before", before_cols, before_vox), ("after", after_cols, after_vox)):
-        col = cols[changed]
-        v = vox[changed]
+        col = cols[footprint]
+        v = vox[footprint]
         v = v[v > 0]
         out[name] = {"column_mean": round(float(col.mean()), 4),
                      "column_cv": round(float(col.std() / col.mean()), 3) if col.mean() > 0 else None,
                      "pigment_voxels": int(v.size),
                      "voxel_mean": round(float(v.mean()), 4) if v.size else None,
                      "voxel_cv": round(float(v.std() / v.mean()), 3) if v.size else None}
+        if inside.any():
+            t = tiles(cols)[inside]
+            out[name]["tile_cv"] = round(float(np.mean(t.std(axis=1) / np.maximum(t.mean(axis=1), 1e-12))), 3)
     return out
 
 
@@ -343,11 +415,12 @@ def main():
             name = docs[name][1]
         needed += reversed(chain)
     needed = [n for n in docs if n in needed]
-    drawn = {}
+    drawn, drawn_ops = {}, {}
     for name in needed:
         doc, base = docs[name]
         if args.quick:
             doc = shrink(doc, QUICK_SHRINK)
+        drawn_ops[name] = doc.get("operations", [])
         doc_path = os.path.join(work, name + ".json")
         with open(doc_path, "w") as f:
             json.dump(doc, f)
@@ -360,7 +433,8 @@ def main():
             report = json.load(f)
         info, _ = run([args.cli, "info", "--json", vdb])
         drawn[name] = {"vdb": vdb, "continues": base, "seconds": round(report["seconds"], 2), "wall_s": round(wall, 2),
-                       "size": report["after"]["size"], "pigment_total": round(report["after"]["pigment_total"], 1),
+                       "size": report["after"]["size"], "size_before": report["before"]["size"],
+                       "pigment_total": round(report["after"]["pigment_total"], 1),
                        "pigment_voxels": report["after"]["pigment_voxels"], "tools": op_totals(report),
                        "info": json.loads(info)}
         log("drew %-17s %s in %.1f s: pigment %.0f in %d voxels" % (
@@ -375,7 +449,8 @@ def main():
             pad = max(b_vox.shape[2], a_vox.shape[2])  # the canvas may have grown
             b_vox = np.pad(b_vox, ((0, 0), (0, 0), (0, pad - b_vox.shape[2])))
             a_vox = np.pad(a_vox, ((0, 0), (0, 0), (0, pad - a_vox.shape[2])))
-            drawn[name]["evenness"] = evenness(b_cols, a_cols, b_vox, a_vox)
+            foot = water_footprint(drawn_ops[name], *a_cols.shape)
+            drawn[name]["evenness"] = evenness(b_cols, a_cols, b_vox, a_vox, foot if foot.any() else None)
             del b_vox, a_vox
 
     # Preview and Cycles of each figure, side by side, and how far they differ.
@@ -389,17 +464,15 @@ def main():
         entry = {"figure": fig, "caption": caption, "canvas": name, "look": look, "image": size,
                  "preview_s": round(t_prev, 2), "preview_png": save_png(prev, os.path.join(out_dir,
                                                                                       "fig%s_preview.png" % fig))}
-        if name.startswith("paper"):
-            # The texture at one pixel per column (preview only): the middle DETAIL of the sheet.
-            full = os.path.join(work, "fig%s_preview_full.png" % fig)
-            run([args.cli, "-q", "preview", c["vdb"], "-o", full, "--paper", look])
-            im = Image.open(full)
-            w, h = min(DETAIL[0], im.size[0]), min(DETAIL[1], im.size[1])
-            x0, y0 = (im.size[0] - w) // 2, (im.size[1] - h) // 2
-            im.crop((x0, y0, x0 + w, y0 + h)).save(os.path.join(work, "fig%s_detail.png" % fig))
-            entry["detail"] = {"columns_xywh": [x0, ny - y0 - h, w, h],
-                               "png": save_png(os.path.join(work, "fig%s_detail.png" % fig),
-                                               os.path.join(out_dir, "fig%s_detail.png" % fig))}
+        # The texture at one pixel per column (preview only): DETAIL columns of the sheet.
+        x0, y0, w, h = detail_rect(name, docs, nx, ny, QUICK_SHRINK if args.quick else 1)
+        full = os.path.join(work, "fig%s_preview_full.png" % fig)
+        run([args.cli, "-q", "preview", c["vdb"], "-o", full, "--paper", look])
+        im = Image.open(full)
+        im.crop((x0, ny - y0 - h, x0 + w, ny - y0)).save(os.path.join(work, "fig%s_detail.png" % fig))
+        entry["detail"] = {"columns_xywh": [x0, y0, w, h],
+                           "png": save_png(os.path.join(work, "fig%s_detail.png" % fig),
+                                           os.path.join(out_dir, "fig%s_detail.png" % fig))}
         if cycles:
             cyc = os.path.join(work, "fig%s_cycles.png" % fig)
             cmd = [args.cli, "-q", "render", c["vdb"], "-o", cyc, "--resolution", size, "--samples", str(args.samples),
@@ -425,7 +498,10 @@ def main():
             merged = json.load(f)
         merged["canvases"].update(facts["canvases"])
         by_id = {e["figure"]: e for e in merged["figures"]}
-        by_id.update({e["figure"]: e for e in results})
+        for e in results:
+            # Field by field: a --no-cycles run keeps the figure's Cycles facts (the canvases are the same
+            # voxels whenever they are drawn).
+            by_id.setdefault(e["figure"], {}).update(e)
         merged["figures"] = [by_id[f[0]] for f in FIGURES if f[0] in by_id]
         merged.setdefault("partial_runs", []).append({"figures": sorted(only), "wall_s": facts["total_wall_s"],
                                                       "settings": facts["settings"]})
@@ -496,11 +572,14 @@ def summary(facts):
                    w.get("operations", 0), c["seconds"], w.get("dissolved", 0), w.get("redeposited", 0),
                    w.get("lifted", 0), w.get("lost", 0), w.get("source_voxels", 0))
         if "before" in e:
-            text += "; over the %d columns it changed: column CV %.3f -> %.3f, pigment-voxel CV %.3f -> %.3f, " \
-                    "pigment voxels %d -> %d" % (
-                        e["changed_columns"], e["before"]["column_cv"], e["after"]["column_cv"],
+            text += "; over the %d columns of its footprint (%d changed): column CV %.3f -> %.3f, pigment-voxel " \
+                    "CV %.3f -> %.3f, pigment voxels %d -> %d" % (
+                        e["footprint_columns"], e["changed_columns"], e["before"]["column_cv"], e["after"]["column_cv"],
                         e["before"]["voxel_cv"], e["after"]["voxel_cv"], e["before"]["pigment_voxels"],
                         e["after"]["pigment_voxels"])
+            if "tile_cv" in e["before"]:
+                text += "; column CV within %d drawn %dx%d tiles %.3f -> %.3f" % (
+                    e["tiles"], TILE, TILE, e["before"]["tile_cv"], e["after"]["tile_cv"])
         add(fig, text)
     c = cv.get("plant_erased")
     if c:
