@@ -432,11 +432,13 @@ def main():
         with open(report_path) as f:
             report = json.load(f)
         info, _ = run([args.cli, "info", "--json", vdb])
+        info = json.loads(info)
+        info["file"] = os.path.relpath(vdb, REPO)  # the record holds no machine's paths
         drawn[name] = {"vdb": vdb, "continues": base, "seconds": round(report["seconds"], 2), "wall_s": round(wall, 2),
                        "size": report["after"]["size"], "size_before": report["before"]["size"],
                        "pigment_total": round(report["after"]["pigment_total"], 1),
                        "pigment_voxels": report["after"]["pigment_voxels"], "tools": op_totals(report),
-                       "info": json.loads(info)}
+                       "info": info}
         log("drew %-17s %s in %.1f s: pigment %.0f in %d voxels" % (
             name, "x".join(map(str, drawn[name]["size"])), report["seconds"], report["after"]["pigment_total"],
             report["after"]["pigment_voxels"]))
