@@ -286,23 +286,30 @@ TILE = 16              # columns per edge of the tiles of the watering's grain m
 
 
 def water_footprint(ops, nx, ny):
-    """The columns [x, y] within half a brush width of a wet-brush stroke's
-    polyline (its flat brush's footprint, round at the joints)."""
+    """The columns [x, y] of the wet-brush strokes' footprints: per segment A -> B
+    of width w, the columns whose centres lie at along-distance t in [0, |AB|)
+    and sideways offset s in [-w/2, w/2) (native/core/stroke_lanes.h)."""
     mask = np.zeros((nx, ny), dtype=bool)
     for op in ops:
         if op.get("tool") != "water":
             continue
-        r = op["width"] / 2.0
+        half = op["width"] / 2.0
         pts = [np.array(p[:2], dtype=np.float64) for p in op["points"]]
-        for a, b in zip(pts, pts[1:] or pts):
-            x0, x1 = int(max(0, np.floor(min(a[0], b[0]) - r))), int(min(nx, np.ceil(max(a[0], b[0]) + r) + 1))
-            y0, y1 = int(max(0, np.floor(min(a[1], b[1]) - r))), int(min(ny, np.ceil(max(a[1], b[1]) + r) + 1))
+        for a, b in zip(pts, pts[1:]):
+            d = b - a
+            length = float(np.hypot(*d))
+            if length <= 0:
+                continue
+            v = d / length
+            lo, hi = np.floor(np.minimum(a, b) - half - 1), np.ceil(np.maximum(a, b) + half + 1)
+            x0, x1 = int(max(0, lo[0])), int(min(nx, hi[0]))
+            y0, y1 = int(max(0, lo[1])), int(min(ny, hi[1]))
             if x0 >= x1 or y0 >= y1:
                 continue
-            X, Y = np.meshgrid(np.arange(x0, x1) + 0.5, np.arange(y0, y1) + 0.5, indexing="ij")
-            d = b - a
-            t = np.clip(((X - a[0]) * d[0] + (Y - a[1]) * d[1]) / max(float(d @ d), 1e-12), 0.0, 1.0)
-            mask[x0:x1, y0:y1] |= (X - a[0] - t * d[0]) ** 2 + (Y - a[1] - t * d[1]) ** 2 <= r * r
+            X, Y = np.meshgrid(np.arange(x0, x1) + 0.5 - a[0], np.arange(y0, y1) + 0.5 - a[1], indexing="ij")
+            t = X * v[0] + Y * v[1]
+            side = -X * v[1] + Y * v[0]
+            mask[x0:x1, y0:y1] |= (t >= 0) & (t < length) & (side >= -half) & (side < half)
     return mask
 
 
