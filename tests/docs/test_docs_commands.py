@@ -85,6 +85,9 @@ SKIP = {
     "scripts/bench-table.py --build-dir build-bench --cycles --only Cycles":
         "a measurement: the pumpkin's 800 x 600 Cycles render, minutes of both cores (docs/PERFORMANCE.md)",
     "scripts/bench-scaling.py --build-dir build-bench": "a measurement: minutes of both cores and up to 5 GiB",
+    "/usr/bin/python3 scripts/make-figures.py --width 400 --samples 16":
+        "a measurement: the figure gallery, 12 Cycles renders (about 55 minutes); its --quick run, which "
+        "docs/FIGURES.md shows too, runs here and as the ctest make_figures_quick",
     "/usr/bin/python3 scripts/colour-chart.py":
         "a measurement: 15 minutes of Cycles at 64 samples; the ctest colour_chart runs it on a smaller chart",
     'xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup -noaudio --enable-event-simulate '
