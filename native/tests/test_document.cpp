@@ -90,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"(, "paper": {"depth": 0})", "paper.depth: must be in [1, 255], got 0"},
         BadCase{R"(, "paper": {"voxel_size_mm": -1})", "paper.voxel_size_mm: must be in [0.015, 10], got -1"},
         BadCase{R"(, "paper": {"preset": "linen"})",
-                "paper.preset: unknown paper preset 'linen' (known: table1-1, table1-2, table1-3, demo, small)"},
+                "paper.preset: unknown paper preset 'linen' (known: table1-1, table1-2, table1-3, demo, small, a6, a5, a4, a3)"},
         BadCase{R"(, "paper": 3)", "paper: must be an object, got a number"},
         BadCase{R"(, "seed": -1)", "seed: must be in [0, 9007199254740991], got -1"},
         BadCase{R"(, "colour": 1)", "document: unknown field 'colour'"},
