@@ -41,7 +41,7 @@ void VdbStreamWriter::write(const openvdb::GridBase& grid) {
   openvdb::io::setStreamMetadataPtr(os_, grid_meta, /*transfer=*/false);
   gd.writeHeader(os_);
   const std::int64_t offsets_at = os_.tellp();
-  gd.writeStreamPos(os_);  // a placeholder until the positions are known
+  gd.writeStreamPos(os_);  // reserves the offsets; rewritten below once the grid is written
   gd.setGridPos(os_.tellp());
   setGridCompression(os_, grid);  // writes the grid's compression flags
   {
