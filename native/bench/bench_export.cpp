@@ -36,7 +36,7 @@ BENCHMARK(BM_ExportTable1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime
 static void BM_ImportTable1(benchmark::State& state) {
   const std::string path = bench_path();
   write_drawing_vdb(table1_paper(), path);
-  for (auto _ : state) benchmark::DoNotOptimize(read_drawing_vdb(path).canvas.pulp_data());
+  for (auto _ : state) benchmark::DoNotOptimize(read_drawing_vdb(path).canvas.height_data());
   std::filesystem::remove(path);
 }
 BENCHMARK(BM_ImportTable1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();

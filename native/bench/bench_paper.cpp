@@ -15,7 +15,7 @@ static void BM_PaperPreset(benchmark::State& state, const char* preset) {
                                       preset + "\"}}");
   for (auto _ : state) {
     Drawing d = make_paper(doc);
-    benchmark::DoNotOptimize(d.canvas.pulp_data());
+    benchmark::DoNotOptimize(d.canvas.height_data());
   }
   state.counters["peak_rss_MiB"] = bench::peak_rss_mib();
   state.counters["voxels"] = double(doc.paper.size_x) * doc.paper.size_y * doc.paper.depth;

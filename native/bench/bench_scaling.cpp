@@ -71,7 +71,7 @@ static void BM_ScalePaper(benchmark::State& state) {
   const Document doc = parse_document(paper_json(int(state.range(0))) + "]}");
   for (auto _ : state) {
     Drawing d = make_paper(doc);
-    benchmark::DoNotOptimize(d.canvas.pulp_data());
+    benchmark::DoNotOptimize(d.canvas.height_data());
   }
   set_counters(state, doc);
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -32,8 +33,8 @@ Canvas::Canvas(const CanvasShape& shape) : shape_(shape) {
   static std::atomic<std::uint64_t> canvases{0};
   identity_ = ++canvases;
   const std::size_t columns = static_cast<std::size_t>(shape.size_x) * shape.size_y;
-  pulp_ = LargeArray<float>(columns * shape.paper_depth);
-  talc_ = LargeArray<float>(columns * shape.paper_depth);
+  paper_voxels_ = columns * shape.paper_depth;
+  paper_ = LargeArray<unsigned char>(kPackedPaperBytes * paper_voxels_ + kPackedPaperPadding);  // zero: no paper
   height_ = LargeArray<std::uint16_t>(columns);
   tiles_x_ = (shape.size_x + kTile - 1) / kTile;
   tiles_y_ = (shape.size_y + kTile - 1) / kTile;
@@ -47,7 +48,17 @@ Canvas::~Canvas() = default;
 std::size_t Canvas::estimate_bytes(const CanvasShape& s) {
   const std::size_t columns = static_cast<std::size_t>(std::max(s.size_x, 0)) * std::max(s.size_y, 0);
   const std::size_t tiles = (columns / (kTile * kTile) + 1) * sizeof(void*);
-  return columns * (2 * sizeof(float) * std::max(s.paper_depth, 0) + sizeof(std::uint16_t)) + tiles;
+  return columns * (kPackedPaperBytes * std::size_t(std::max(s.paper_depth, 0)) + sizeof(std::uint16_t)) + tiles;
+}
+
+void Canvas::set_paper(int i, int j, int k, float pulp, float talc) {
+  int p = 0, t = 0;
+  if (!contains(i, j) || k < 0 || k >= paper_depth() || !paper_steps(pulp, p) || !paper_steps(talc, t) ||
+      p + t > kPaperSteps)
+    throw std::invalid_argument(fmt::format("set_paper({}, {}, {}): pulp {} and talc {} are not densities on the "
+                                            "paper's grid of 1/{} with a sum of at most 1, or the voxel is not paper",
+                                            i, j, k, pulp, talc, kPaperSteps));
+  set_paper_steps(paper_index(i, j, k), p, t);
 }
 
 Canvas::Tile* Canvas::tile(int i, int j) const { return tiles_[tile_slot(i, j)].get(); }
@@ -161,10 +172,7 @@ float Canvas::occupancy(int i, int j, int k) const {
   // Always (pulp + talc) + pigment, in this order, wherever occupancy is
   // summed (height field, density grid), so the solid test agrees bit for bit.
   float o = 0.f;
-  if (k < paper_depth()) {
-    const std::size_t n = paper_index(i, j, k);
-    o = pulp_[n] + talc_[n];
-  }
+  if (k < paper_depth()) o = paper_occupancy(paper_index(i, j, k));
   return o + pigment(i, j, k).amount;
 }
 
@@ -172,19 +180,18 @@ void Canvas::update_height(int i, int j) {
   int h = 0;
   const Tile* t = tile(i, j);
   const float threshold = solid_threshold();
-  const float* pulp = pulp_.data() + paper_index(i, j, 0);
-  const float* talc = talc_.data() + paper_index(i, j, 0);
+  const std::size_t paper = paper_index(i, j, 0);
   if (!t) {
-    // Paper only: the common case, straight from the dense arrays.
+    // Paper only: the common case, straight from the packed column.
     for (int k = paper_depth() - 1; k >= 0; --k)
-      if (pulp[k] + talc[k] >= threshold) {
+      if (paper_occupancy(paper + k) >= threshold) {
         h = k + 1;
         break;
       }
   } else {
     const float* amount = t->amount.data() + t->index(i % kTile, j % kTile, t->z0);
     for (int k = std::max(t->z_end(), paper_depth()) - 1; k >= 0; --k) {
-      const float o = (t->holds(k) ? amount[k - t->z0] : 0.f) + (k < paper_depth() ? pulp[k] + talc[k] : 0.f);
+      const float o = (t->holds(k) ? amount[k - t->z0] : 0.f) + (k < paper_depth() ? paper_occupancy(paper + k) : 0.f);
       if (o >= threshold) {
         h = k + 1;
         break;

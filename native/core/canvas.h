@@ -4,13 +4,13 @@
 ///
 /// Axes and units are those of ARCHITECTURE section 2: voxel (i, j, k) covers
 /// [i, i+1) x [j, j+1) x [k, k+1), x and y on the sheet, z up, the paper in
-/// 0 <= k < paper_depth. Paper (pulp, talc) is dense over the paper layers and
-/// stored column by column, x slowest and z fastest: index (i*ny + j)*depth + k.
-/// That is OpenVDB's Dense LayoutZYX and a C-ordered numpy array [x, y, z],
-/// so both views need no copy. Pigment lives only where something was drawn,
-/// in tiles of kTile x kTile columns, each over only the layers its pigment
-/// spans (a window that grows as pigment reaches past it): pigment sits in a
-/// few layers near the surface (on hatched table1-1 paper 1.8 voxels per
+/// 0 <= k < paper_depth. Paper (pulp, talc) is dense over the paper layers,
+/// packed in 3 bytes a voxel (core/packed_paper.h) and stored column by
+/// column, x slowest and z fastest: index (i*ny + j)*depth + k, OpenVDB's
+/// Dense LayoutZYX and a C-ordered numpy array [x, y, z]. Pigment lives
+/// only where something was drawn, in tiles of kTile x kTile columns, each
+/// over only the layers its pigment spans (a window that grows as pigment
+/// reaches past it): pigment sits in a few layers near the surface (on hatched table1-1 paper 1.8 voxels per
 /// drawn column, a tile's window 4.7 layers), so memory grows with what is
 /// drawn, not with the sheet or with the tallest stack anywhere on it.
 #pragma once
@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/large_buffer.h"
+#include "core/packed_paper.h"
 
 namespace pencilvox {
 
@@ -90,17 +91,37 @@ class Canvas {
   float solid_threshold() const { return shape_.solid_threshold; }
   bool contains(int i, int j) const { return i >= 0 && j >= 0 && i < size_x() && j < size_y(); }
 
-  // ---- paper (dense over the paper layers) ---------------------------------
+  // ---- paper (dense over the paper layers, 3 bytes a voxel) -----------------
   std::size_t paper_index(int i, int j, int k) const {
     return (static_cast<std::size_t>(i) * size_y() + j) * paper_depth() + k;
   }
-  float* pulp_data() { return pulp_.data(); }
-  float* talc_data() { return talc_.data(); }
-  const float* pulp_data() const { return pulp_.data(); }
-  const float* talc_data() const { return talc_.data(); }
-  std::size_t paper_voxel_count() const { return pulp_.size(); }
-  float pulp(int i, int j, int k) const { return k < paper_depth() ? pulp_[paper_index(i, j, k)] : 0.f; }
-  float talc(int i, int j, int k) const { return k < paper_depth() ? talc_[paper_index(i, j, k)] : 0.f; }
+  std::size_t paper_voxel_count() const { return paper_voxels_; }
+  /// Pulp and talc of voxel n (paper_index) of the paper layers.
+  void paper_voxel(std::size_t n, float& pulp, float& talc) const {
+    unpack_paper(paper_.data() + kPackedPaperBytes * n, pulp, talc);
+  }
+  /// Pulp + talc of voxel n (paper_index): its paper's occupancy.
+  float paper_occupancy(std::size_t n) const { return paper_occupancy_at(paper_.data() + kPackedPaperBytes * n); }
+  float pulp(int i, int j, int k) const {
+    float p = 0.f, t = 0.f;
+    if (k < paper_depth()) paper_voxel(paper_index(i, j, k), p, t);
+    return p;
+  }
+  float talc(int i, int j, int k) const {
+    float p = 0.f, t = 0.f;
+    if (k < paper_depth()) paper_voxel(paper_index(i, j, k), p, t);
+    return t;
+  }
+  /// The packed paper, kPackedPaperBytes x paper_voxel_count() bytes: the
+  /// same bytes, the same paper.
+  const unsigned char* packed_paper() const { return paper_.data(); }
+  std::size_t packed_paper_bytes() const { return kPackedPaperBytes * paper_voxels_; }
+  /// Sets voxel `n` (paper_index) of the paper layers to pulp p and talc t
+  /// steps of kPaperStep (core/packed_paper.h), p + t <= kPaperSteps.
+  void set_paper_steps(std::size_t n, int p, int t) { pack_paper(paper_.data() + kPackedPaperBytes * n, p, t); }
+  /// Sets a voxel of the paper layers to densities on the grid of
+  /// kPaperStep with pulp + talc <= 1; std::invalid_argument otherwise.
+  void set_paper(int i, int j, int k, float pulp, float talc);
 
   // ---- pigment (sparse tiles) ----------------------------------------------
   PigmentVoxel pigment(int i, int j, int k) const;
@@ -179,7 +200,8 @@ class Canvas {
   Tile& tile_for_write(int i, int j, int k);
 
   CanvasShape shape_;
-  LargeArray<float> pulp_, talc_;
+  LargeArray<unsigned char> paper_;  ///< kPackedPaperBytes a voxel (core/packed_paper.h)
+  std::size_t paper_voxels_ = 0;
   LargeArray<std::uint16_t> height_;
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<std::unique_ptr<Tile>> tiles_;

@@ -29,8 +29,10 @@ Composition measure_composition(const Canvas& canvas) {
       Sums s;
       const std::size_t end = std::min(n, (ch + 1) * kChunk);
       for (std::size_t v = ch * kChunk; v < end; ++v) {
-        s.pulp += canvas.pulp_data()[v];
-        s.talc += canvas.talc_data()[v];
+        float pulp, talc;
+        canvas.paper_voxel(v, pulp, talc);
+        s.pulp += pulp;
+        s.talc += talc;
       }
       partial[ch] = s;
     }

@@ -2,6 +2,7 @@
 #include "core/memory_estimate.h"
 
 #include <fmt/format.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -53,9 +54,6 @@ constexpr double kBlockPerLoad = 0.4;
 // Pigment past the footprint: shavings fly behind convex edges (pencil.cpp,
 // mean 1.5 voxels) and a dropped or attached lump stays in its column.
 constexpr float kScatterMargin = 2.f;
-// Paper generator: rods and knots of a fiber, and a disk, with their placements.
-constexpr std::size_t kBytesPerFiber = 1700;
-constexpr std::size_t kBytesPerDisk = 64;
 
 std::size_t ceil_div(std::size_t a, std::size_t b) { return (a + b - 1) / b; }
 
@@ -141,8 +139,7 @@ MemoryEstimate estimate_memory(const Document& doc, const MemoryJob& job, std::s
   const std::size_t columns = nx * ny;
   if (job.make_paper) {
     e.paper = Canvas::estimate_bytes(shape);
-    e.temporaries = static_cast<std::size_t>(std::max<std::int64_t>(0, doc.paper.pulp.count)) * kBytesPerFiber +
-                    static_cast<std::size_t>(std::max<std::int64_t>(0, doc.paper.talc.count)) * kBytesPerDisk;
+    e.temporaries = paper_generator_bytes(doc.paper, tbb::this_task_arena::max_concurrency());
   }
 
   const int kCell = cell_edge(columns);
@@ -248,15 +245,15 @@ MemoryEstimate estimate_memory(const Document& doc, const MemoryJob& job, std::s
   }
 
   // Export, one grid at a time and each leaf by leaf (io/streamed_grid.h):
-  // a grid holds each leaf's origin and mask (76 bytes; the paper's also its
-  // candidate origins and masks, the pigment's a per-tile copy) and a batch
+  // a grid holds each leaf's origin and mask (76 bytes; the pigment's also a
+  // per-tile copy) and a batch
   // of 4096 leaf records at a time. The paper grid has a leaf per 8 x 8 x 8
   // block of the paper layers; each pigment grid, in each touched tile,
   // 2 x 2 leaf columns over the layers its pigment reaches.
   constexpr std::size_t kStreamedLeafBytes = 76, kRecordBatch = 4096;
   const std::size_t paper_leaves = ceil_div(nx, 8) * ceil_div(ny, 8) * ceil_div(depth, 8);
   const std::size_t paper_grid =
-      paper_leaves * (12 + 64 + kStreamedLeafBytes) + std::min(paper_leaves, kRecordBatch) * kVdbFloatLeafBytes;
+      paper_leaves * kStreamedLeafBytes + std::min(paper_leaves, kRecordBatch) * kVdbFloatLeafBytes;
   std::size_t leaf_stacks = 0;  // leaf columns times their leaves in z, summed over the touched tiles
   for (std::size_t t = 0; t < s.touched.size(); ++t) {
     if (!s.touched[t]) continue;

@@ -2,11 +2,13 @@
 #include "core/paper.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -23,6 +25,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kStripe = 32;         // columns of x per parallel work item
+constexpr int kBandStripes = 8;     // stripes drawn with one set of fibers (PaperBuilder::draw)
 constexpr float kKnotStep = 16.f;   // voxels between profile knots along a rod
 constexpr float kNoCut = 1e3f;      // cut offset meaning "face intact"
 
@@ -39,6 +42,10 @@ struct Rod {
   std::uint32_t first_knot; // into knots, 3 floats each (radius, wander, cut offset / radius)
   std::uint32_t knot_count;
 };
+
+/// Half the extent of a rod's bounding box along an axis whose direction
+/// cosine with the rod's axis is `u`.
+float half_extent(float u, const Rod& rod) { return std::fabs(u) * rod.half_length + rod.reach; }
 
 struct Disk {
   float cx, cy, cz, radius, thickness, density;
@@ -64,19 +71,23 @@ void for_each_wrap(float lo, float hi, int n, F&& f) {
 
 class PaperBuilder {
  public:
+  /// Draws into `layers` layers: the sheet's, or a deeper scratch volume's.
   /// With unit_density, every primitive is drawn with density 1 and the sums
   /// are left unclamped, so each voxel holds the volume of the primitives
   /// that cover it (draw_primitive_volumes).
-  PaperBuilder(Canvas* canvas, const PaperParams& p, std::uint64_t seed, bool unit_density = false)
-      : canvas_(canvas), p_(p), seed_(seed), unit_density_(unit_density), layers_(canvas ? canvas->paper_depth() : 0) {}
+  PaperBuilder(const PaperParams& p, std::uint64_t seed, int layers, bool unit_density = false)
+      : p_(p), seed_(seed), unit_density_(unit_density), layers_(layers) {}
 
-  /// Makes the primitives without drawing them: for measures.
+  /// Makes every primitive without drawing it: for measures.
   void make_primitives() {
-    make_fibers();
+    const Survey survey = survey_fibers();
+    std::vector<std::uint32_t> all(static_cast<std::size_t>(p_.pulp.count));
+    for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<std::uint32_t>(f);
+    make_fibers(all, survey);
     make_disks();
   }
 
-  /// The z-range [lo, hi) that holds every primitive whole.
+  /// The z-range [lo, hi) that holds every primitive made whole.
   std::pair<float, float> z_extent() const {
     float lo = 0.f, hi = float(p_.depth);
     for (const Rod& rod : rods_) {
@@ -87,21 +98,17 @@ class PaperBuilder {
     return {lo, hi};
   }
 
-  /// Raises every primitive by dz, so a scratch volume deeper than the sheet
-  /// holds them whole.
-  void lift(float dz) {
-    for (Rod& rod : rods_) rod.cz += dz;
-    for (Disk& d : disks_) d.cz += dz;
-  }
+  /// Raises every primitive made from now on by dz, so a scratch volume
+  /// deeper than the sheet holds them whole.
+  void lift(float dz) { lift_ = dz; }
 
-  /// Draws the primitives made (and lifted) into the canvas with unit
-  /// density and sums the two grids.
+  /// Draws the primitives (lifted) with unit density and sums the two
+  /// densities over the volume.
   GeneratedVolumes draw_volumes(ProgressSink& progress) {
-    bin_primitives();
-    rasterize(progress);
+    draw(progress);
     GeneratedVolumes v;
-    v.pulp = ordered_sum(canvas_->pulp_data(), canvas_->paper_voxel_count());
-    v.talc = ordered_sum(canvas_->talc_data(), canvas_->paper_voxel_count());
+    for (double x : stripe_pulp_) v.pulp += x;  // in stripe order: the same sum whatever the threads
+    for (double x : stripe_talc_) v.talc += x;
     return v;
   }
 
@@ -119,54 +126,121 @@ class PaperBuilder {
     return v;
   }
 
-  PaperStats run(ProgressSink& progress) {
+  PaperStats run(Canvas& canvas, ProgressSink& progress) {
     progress.begin("paper");
-    make_fibers();
-    make_disks();
-    bin_primitives();
-    rasterize(progress);
-    combine();
-    canvas_->rebuild_height();
+    canvas_ = &canvas;
+    draw(progress);
+    canvas.rebuild_height();
     progress.end();
     PaperStats s;
     s.fibers = p_.pulp.count;
-    s.fibrils = static_cast<std::int64_t>(rods_.size()) - p_.pulp.count;
+    s.fibrils = fibrils_;
     s.disks = static_cast<std::int64_t>(disks_.size());
     return s;
   }
 
  private:
-  // ---- primitives -----------------------------------------------------------
-  void make_fibers() {
-    const PulpParams& pp = p_.pulp;
-    const std::size_t n = static_cast<std::size_t>(pp.count);
-    // Each fiber's stream is its own; fibrils come from a second stream of the
-    // same index, so the list is built in parallel and is still in index order.
-    std::vector<std::vector<Rod>> per_fiber(n);
-    std::vector<std::vector<float>> per_knots(n);
+  // ---- drawing, band by band ------------------------------------------------
+  /// The sheet is drawn in bands of kBandStripes stripes, each with only the
+  /// fibers that reach it, made again from their own random streams: a
+  /// sheet's fibers at once would cost more memory than its packed paper
+  /// (a blank A4 sheet has half a million). The fibers of a band keep their
+  /// order (fibers by index, then their fibrils), so each stripe adds up the
+  /// same primitives in the same order as if all were made at once.
+  void draw(ProgressSink& progress) {
+    const int stripes = (p_.size_x + kStripe - 1) / kStripe;
+    make_disks();
+    bin_disks(stripes);
+    const Survey survey = survey_fibers();
+    stripe_pulp_.assign(canvas_ ? 0 : static_cast<std::size_t>(stripes), 0.0);
+    stripe_talc_.assign(stripe_pulp_.size(), 0.0);
+    std::atomic<int> done{0};
+    for (int b0 = 0; b0 < stripes; b0 += kBandStripes) {
+      const int b1 = std::min(stripes, b0 + kBandStripes);
+      make_fibers(fibers_reaching(survey, b0, b1), survey);
+      bin_rods(b0, b1);
+      // Every preset has 6 layers: with the depth known at compile time the
+      // layer loop of each column visit unrolls into a few vector operations.
+      if (layers_ == 6) rasterize_band<6>(b0, b1, stripes, done, progress);
+      else rasterize_band<0>(b0, b1, stripes, done, progress);
+      rods_ = {}, knots_ = {}, rod_bins_ = {};
+    }
+  }
+
+  /// What each fiber makes, found by making it once and keeping only this:
+  /// its x-range, its fibrils included (unwrapped: it may pass the sheet's
+  /// edges), and how many rods and knot floats it has.
+  struct Survey {
+    std::vector<std::pair<float, float>> reach;
+    std::vector<std::uint32_t> rods, knots;
+  };
+  Survey survey_fibers() {
+    const std::size_t n = static_cast<std::size_t>(p_.pulp.count);
+    Survey survey{std::vector<std::pair<float, float>>(n), std::vector<std::uint32_t>(n), std::vector<std::uint32_t>(n)};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t f = r.begin(); f < r.end(); ++f) make_fiber(f, per_fiber[f], per_knots[f]);
+      std::vector<Rod> rods;
+      std::vector<float> knots;
+      for (std::size_t f = r.begin(); f < r.end(); ++f) {
+        rods.clear(), knots.clear();
+        make_fiber(f, rods, knots);
+        float lo = 1e30f, hi = -1e30f;
+        for (const Rod& rod : rods) {
+          const float ex = half_extent(rod.ux, rod);
+          lo = std::min(lo, rod.cx - ex), hi = std::max(hi, rod.cx + ex);
+        }
+        survey.reach[f] = {lo, hi};
+        survey.rods[f] = static_cast<std::uint32_t>(rods.size());
+        survey.knots[f] = static_cast<std::uint32_t>(knots.size());
+      }
     });
-    // Fibers first (indices 0 .. count-1), then all fibrils.
-    std::size_t total_knots = 0;
-    for (auto& k : per_knots) total_knots += k.size();
-    knots_.reserve(total_knots);
-    rods_.reserve(n * 2);
-    for (int pass = 0; pass < 2; ++pass)
-      for (std::size_t f = 0; f < n; ++f) {
-        const auto& rods = per_fiber[f];
-        std::size_t knot_at = 0;
-        for (std::size_t r = 0; r < rods.size(); ++r) {
-          const std::size_t count = rods[r].knot_count * 3;
-          if ((r == 0) == (pass == 0)) {
-            Rod rod = rods[r];
-            rod.first_knot = static_cast<std::uint32_t>(knots_.size() / 3);
-            knots_.insert(knots_.end(), per_knots[f].begin() + knot_at, per_knots[f].begin() + knot_at + count);
-            rods_.push_back(rod);
-          }
-          knot_at += count;
+    fibrils_ = 0;
+    for (std::uint32_t c : survey.rods) fibrils_ += std::int64_t(c) - 1;
+    return survey;
+  }
+
+  /// The fibers whose x-range meets stripes [b0, b1) at some wrap-around
+  /// shift, in index order.
+  std::vector<std::uint32_t> fibers_reaching(const Survey& survey, int b0, int b1) const {
+    const float x0 = float(b0 * kStripe), x1 = float(b1 * kStripe);
+    std::vector<std::uint32_t> ids;
+    for (std::size_t f = 0; f < survey.reach.size(); ++f) {
+      const float lo = survey.reach[f].first, hi = survey.reach[f].second;  // (C++17 lambdas cannot capture bindings)
+      bool meets = false;
+      for_each_wrap(lo, hi, p_.size_x, [&](float sx) { meets = meets || (lo + sx < x1 && hi + sx >= x0); });
+      if (meets) ids.push_back(static_cast<std::uint32_t>(f));
+    }
+    return ids;
+  }
+
+  // ---- primitives -----------------------------------------------------------
+  /// Makes the fibers `ids` (in index order) and their fibrils into rods_:
+  /// the fibers first, then all fibrils, each fiber's in its slots (known
+  /// from the survey), so they are made in parallel straight into place.
+  void make_fibers(const std::vector<std::uint32_t>& ids, const Survey& survey) {
+    const std::size_t n = ids.size();
+    std::vector<std::size_t> fibril_at(n + 1, 0), knot_at(n + 1, 0);
+    for (std::size_t c = 0; c < n; ++c) {
+      fibril_at[c + 1] = fibril_at[c] + survey.rods[ids[c]] - 1;
+      knot_at[c + 1] = knot_at[c] + survey.knots[ids[c]];
+    }
+    rods_.assign(n + fibril_at[n], Rod{});
+    knots_.assign(knot_at[n], 0.f);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::vector<Rod> rods;
+      std::vector<float> knots;
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        rods.clear(), knots.clear();
+        make_fiber(ids[c], rods, knots);
+        std::copy(knots.begin(), knots.end(), knots_.begin() + std::ptrdiff_t(knot_at[c]));
+        std::size_t first = knot_at[c] / 3;
+        for (std::size_t m = 0; m < rods.size(); ++m) {
+          Rod& rod = rods_[m == 0 ? c : n + fibril_at[c] + m - 1];
+          rod = rods[m];
+          rod.first_knot = static_cast<std::uint32_t>(first);
+          first += rods[m].knot_count;
         }
       }
+    });
   }
 
   void make_fiber(std::size_t index, std::vector<Rod>& rods, std::vector<float>& knots) const {
@@ -252,6 +326,7 @@ class PaperBuilder {
       }
       rods.push_back(fib);
     }
+    for (Rod& r : rods) r.cz += lift_;
   }
 
   void make_disks() {
@@ -268,6 +343,7 @@ class PaperBuilder {
         disk.thickness = spread(rng, tp.thickness, tp.thickness_spread);
         disk.density = spread(rng, tp.density, tp.density_spread);
         if (unit_density_) disk.density = 1.f;
+        disk.cz += lift_;
       }
     });
   }
@@ -301,59 +377,98 @@ class PaperBuilder {
   }
 
   // ---- binning into stripes -------------------------------------------------
-  void bin_primitives() {
-    const int stripes = (p_.size_x + kStripe - 1) / kStripe;
-    rod_bins_.assign(static_cast<std::size_t>(stripes), {});
-    disk_bins_.assign(static_cast<std::size_t>(stripes), {});
-    auto add = [&](auto& bins, std::uint32_t index, float x0, float x1, float y0, float y1) {
-      for_each_wrap(x0, x1, p_.size_x, [&](float sx) {
-        for_each_wrap(y0, y1, p_.size_y, [&](float sy) {
-          const int s0 = std::max(0, static_cast<int>(std::floor((x0 + sx) / kStripe)));
-          const int s1 = std::min(stripes - 1, static_cast<int>(std::floor((x1 + sx) / kStripe)));
-          for (int s = s0; s <= s1; ++s) bins[static_cast<std::size_t>(s)].push_back({index, sx, sy});
-        });
+  /// f(stripe, shift_x, shift_y) for each stripe in [s_begin, s_end) that the
+  /// box [x0, x1] x [y0, y1] meets at each wrap-around shift.
+  template <class F>
+  void for_each_stripe(float x0, float x1, float y0, float y1, int s_begin, int s_end, F&& f) const {
+    for_each_wrap(x0, x1, p_.size_x, [&](float sx) {
+      for_each_wrap(y0, y1, p_.size_y, [&](float sy) {
+        const int s0 = std::max(s_begin, static_cast<int>(std::floor((x0 + sx) / kStripe)));
+        const int s1 = std::min(s_end - 1, static_cast<int>(std::floor((x1 + sx) / kStripe)));
+        for (int s = s0; s <= s1; ++s) f(s, sx, sy);
       });
-    };
-    for (std::uint32_t r = 0; r < rods_.size(); ++r) {
-      const Rod& rod = rods_[r];
-      const float ex = std::fabs(rod.ux) * rod.half_length + rod.reach;
-      const float ey = std::fabs(rod.uy) * rod.half_length + rod.reach;
-      add(rod_bins_, r, rod.cx - ex, rod.cx + ex, rod.cy - ey, rod.cy + ey);
-    }
+    });
+  }
+
+  void bin_disks(int stripes) {
+    disk_bins_.assign(static_cast<std::size_t>(stripes), {});
     for (std::uint32_t d = 0; d < disks_.size(); ++d) {
       const Disk& disk = disks_[d];
       const float e = disk.radius + 1.f;
-      add(disk_bins_, d, disk.cx - e, disk.cx + e, disk.cy - e, disk.cy + e);
+      for_each_stripe(disk.cx - e, disk.cx + e, disk.cy - e, disk.cy + e, 0, stripes, [&](int s, float sx, float sy) {
+        disk_bins_[static_cast<std::size_t>(s)].push_back({d, sx, sy});
+      });
+    }
+  }
+
+  /// The rods made, into the stripes [b0, b1) (rod_bins_[s - b0]).
+  void bin_rods(int b0, int b1) {
+    rod_bins_.assign(static_cast<std::size_t>(b1 - b0), {});
+    for (std::uint32_t r = 0; r < rods_.size(); ++r) {
+      const Rod& rod = rods_[r];
+      const float ex = half_extent(rod.ux, rod), ey = half_extent(rod.uy, rod);
+      for_each_stripe(rod.cx - ex, rod.cx + ex, rod.cy - ey, rod.cy + ey, b0, b1, [&](int s, float sx, float sy) {
+        rod_bins_[static_cast<std::size_t>(s - b0)].push_back({r, sx, sy});
+      });
     }
   }
 
   // ---- scan conversion ------------------------------------------------------
-  void rasterize(ProgressSink& progress) {
-    // Every preset has 6 layers: with the depth known at compile time the
-    // layer loop of each column visit unrolls into a few vector operations.
-    if (layers_ == 6) rasterize_stripes<6>(progress);
-    else rasterize_stripes<0>(progress);
-  }
+  /// A stripe's densities while it is drawn: floats, unclamped, its columns
+  /// x-major and z fastest from column (i0, 0); pulp, then talc.
+  struct Scratch {
+    std::vector<float> pulp, talc;
+  };
+  std::size_t column_at(int li, int j) const { return (static_cast<std::size_t>(li) * p_.size_y + j) * layers_; }
 
-  /// Depth: the paper layers if fixed at compile time, 0 for p_.depth.
+  /// Depth: the layers if fixed at compile time, 0 for layers_.
   template <int Depth>
-  void rasterize_stripes(ProgressSink& progress) {
-    const int stripes = static_cast<int>(rod_bins_.size());
-    std::atomic<int> done{0};
+  void rasterize_band(int b0, int b1, int stripes, std::atomic<int>& done, ProgressSink& progress) {
     std::atomic<bool> cancelled{false};
-    tbb::parallel_for(tbb::blocked_range<int>(0, stripes, 1), [&](const tbb::blocked_range<int>& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 1), [&](const tbb::blocked_range<int>& range) {
+      Scratch& scratch = scratch_.local();
       for (int s = range.begin(); s < range.end(); ++s) {
         if (cancelled.load()) return;
         const int i0 = s * kStripe, i1 = std::min(p_.size_x, i0 + kStripe);
-        for (const Placement& pl : rod_bins_[static_cast<std::size_t>(s)])
-          draw_rod<Depth>(rods_[pl.index], pl, i0, i1);
+        const std::size_t voxels = column_at(i1 - i0, 0);
+        scratch.pulp.assign(voxels, 0.f);
+        scratch.talc.assign(voxels, 0.f);
+        for (const Placement& pl : rod_bins_[static_cast<std::size_t>(s - b0)])
+          draw_rod<Depth>(rods_[pl.index], pl, i0, i1, scratch.pulp.data());
         for (const Placement& pl : disk_bins_[static_cast<std::size_t>(s)])
-          draw_disk<Depth>(disks_[pl.index], pl, i0, i1);
+          draw_disk<Depth>(disks_[pl.index], pl, i0, i1, scratch.talc.data());
+        finish_stripe(s, i0, i1, scratch);
         const int n = ++done;
         if (!progress.update(0.9 * n / stripes)) cancelled.store(true);
       }
     });
     if (cancelled.load()) throw Cancelled();
+  }
+
+  /// Densities on a grid of 1/4096 (kPaperSteps): far finer than any optical
+  /// effect, exact in the packed paper (core/packed_paper.h), and 1 - p stays
+  /// on the grid, so (L - P) U P stays exact too. Rounds half up (v >= 0:
+  /// densities are), branch-free and without the library call std::round
+  /// costs on baseline x86-64.
+  static int steps(float v) { return static_cast<std::int32_t>(v * float(kPaperSteps) + 0.5f); }
+
+  /// A drawn stripe into the canvas: the sums clamped and (L - P) U P (talc
+  /// only where pulp left room), packed. Or, drawing volumes, its sums.
+  void finish_stripe(int s, int i0, int i1, const Scratch& scratch) {
+    if (!canvas_) {
+      double pulp = 0, talc = 0;
+      for (float v : scratch.pulp) pulp += v;
+      for (float v : scratch.talc) talc += v;
+      stripe_pulp_[static_cast<std::size_t>(s)] = pulp, stripe_talc_[static_cast<std::size_t>(s)] = talc;
+      return;
+    }
+    const std::size_t voxels = column_at(i1 - i0, 0);
+    const std::size_t first = canvas_->paper_index(i0, 0, 0);
+    for (std::size_t n = 0; n < voxels; ++n) {
+      const int p = steps(std::min(scratch.pulp[n], 1.f));
+      const int t = steps(std::min(scratch.talc[n], 1.f - float(p) * kPaperStep));
+      canvas_->set_paper_steps(first + n, p, t);
+    }
   }
 
   /// Adds density x overlap of [lo, hi) with each layer to one column.
@@ -413,14 +528,13 @@ class PaperBuilder {
   }
 
   template <int Depth>
-  void draw_rod(const Rod& rod, const Placement& pl, int i0, int i1) {
+  void draw_rod(const Rod& rod, const Placement& pl, int i0, int i1, float* pulp) {
     const int depth = Depth > 0 ? Depth : layers_;
     const float cx = rod.cx + pl.shift_x, cy = rod.cy + pl.shift_y;
     const float* knots = knots_.data() + std::size_t(rod.first_knot) * 3;
     const int segments = static_cast<int>(rod.knot_count) - 1;
     const float step = segments > 1 ? kKnotStep : 2 * rod.half_length;
     const float inv_step = 1.f / std::max(step, 1e-3f);
-    float* pulp = canvas_->pulp_data();
     // A rod crosses many stripes and meets each in a few of its segments:
     // those whose t can put a column within the rod's reach of [i0, i1).
     // (Only a pruning: each segment is clipped to the stripe below.)
@@ -464,7 +578,7 @@ class PaperBuilder {
         if (y1 < y0) continue;
         const int ja = std::max(0, static_cast<int>(std::ceil(y0 + cy - 0.5f)));
         const int jb = std::min(p_.size_y - 1, static_cast<int>(std::floor(y1 + cy - 0.5f)));
-        float* column = pulp + canvas_->paper_index(i, std::max(ja, 0), 0);
+        float* column = pulp + column_at(i - i0, std::max(ja, 0));
         // t and the sideways offset are linear in j as well.
         const float py_a = ja + 0.5f - cy;
         const float t_a = px * rod.ux + py_a * rod.uy + rod.half_length;
@@ -496,13 +610,12 @@ class PaperBuilder {
   }
 
   template <int Depth>
-  void draw_disk(const Disk& disk, const Placement& pl, int i0, int i1) {
+  void draw_disk(const Disk& disk, const Placement& pl, int i0, int i1, float* talc) {
     const float cx = disk.cx + pl.shift_x, cy = disk.cy + pl.shift_y;
     const float reach = disk.radius + 0.5f;
     const int ia = std::max(i0, static_cast<int>(std::floor(cx - reach)));
     const int ib = std::min(i1, static_cast<int>(std::ceil(cx + reach)) + 1);
     const float lo = disk.cz - 0.5f * disk.thickness, hi = disk.cz + 0.5f * disk.thickness;
-    float* talc = canvas_->talc_data();
     for (int i = ia; i < ib; ++i) {
       const float px = i + 0.5f - cx;
       if (std::fabs(px) >= reach) continue;
@@ -514,55 +627,20 @@ class PaperBuilder {
         // Anti-aliased rim: the share of the column inside the disk edge.
         const float coverage = std::clamp(disk.radius - std::sqrt(px * px + py * py) + 0.5f, 0.f, 1.f);
         if (coverage <= 0.f) continue;
-        add_interval<Depth>(talc + canvas_->paper_index(i, j, 0), lo, hi, disk.density * coverage);
+        add_interval<Depth>(talc + column_at(i - i0, j), lo, hi, disk.density * coverage);
       }
     }
   }
 
-  /// Densities on a grid of 1/4096: far finer than any optical effect, and
-  /// the zero low bits let the compressed .vdb shrink by half (exact either
-  /// way). 1 - p stays on the grid, so (L - P) U P stays exact too.
-  /// Rounds half up (v >= 0: densities are), branch-free and without the
-  /// library call std::round costs on baseline x86-64.
-  static float quantize(float v) {
-    return static_cast<float>(static_cast<std::int32_t>(v * 4096.f + 0.5f)) * (1.f / 4096.f);
-  }
-
-  /// Clamps the sums and applies (L - P) U P: talc only where pulp left room.
-  void combine() {
-    float* pulp = canvas_->pulp_data();
-    float* talc = canvas_->talc_data();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, canvas_->paper_voxel_count(), 1 << 16),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t n = r.begin(); n < r.end(); ++n) {
-                          const float p = quantize(std::min(pulp[n], 1.f));
-                          pulp[n] = p;
-                          talc[n] = quantize(std::min(talc[n], 1.f - p));
-                        }
-                      });
-  }
-
-  /// Sum in fixed chunks, added in order: the same figure whatever the threads.
-  static double ordered_sum(const float* v, std::size_t n) {
-    constexpr std::size_t kChunk = 1 << 16;
-    std::vector<double> partial((n + kChunk - 1) / kChunk, 0.0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, partial.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t c = r.begin(); c < r.end(); ++c) {
-        double s = 0;
-        for (std::size_t k = c * kChunk, end = std::min(n, k + kChunk); k < end; ++k) s += v[k];
-        partial[c] = s;
-      }
-    });
-    double total = 0;
-    for (double s : partial) total += s;
-    return total;
-  }
-
-  Canvas* canvas_;  // null when only making primitives for a measure
+  Canvas* canvas_ = nullptr;  // drawn into; null when drawing volumes or only making primitives
   const PaperParams& p_;
   std::uint64_t seed_;
   bool unit_density_;
-  int layers_;  // of the canvas drawn into: the sheet's, or a deeper scratch volume's
+  int layers_;        // drawn into: the sheet's, or a deeper scratch volume's
+  float lift_ = 0.f;  // added to every primitive's z (lift)
+  std::int64_t fibrils_ = 0;
+  std::vector<double> stripe_pulp_, stripe_talc_;  // drawing volumes: each stripe's sums
+  tbb::enumerable_thread_specific<Scratch> scratch_;
   std::vector<Rod> rods_;
   std::vector<float> knots_;
   std::vector<Disk> disks_;
@@ -585,30 +663,51 @@ CanvasShape paper_shape(const PaperParams& p) {
 PaperStats generate_paper(Canvas& canvas, const PaperParams& params, std::uint64_t seed, ProgressSink& progress) {
   if (canvas.size_x() != params.size_x || canvas.size_y() != params.size_y || canvas.paper_depth() != params.depth)
     throw std::logic_error("generate_paper: canvas shape does not match the paper parameters");
-  return PaperBuilder(&canvas, params, seed).run(progress);
+  return PaperBuilder(params, seed, canvas.paper_depth()).run(canvas, progress);
 }
 
 GeneratedVolumes measure_primitive_volumes(const PaperParams& params, std::uint64_t seed) {
-  PaperBuilder builder(nullptr, params, seed);  // only the primitives: no voxels needed
+  PaperBuilder builder(params, seed, params.depth);  // only the primitives: no voxels needed
   builder.make_primitives();
   return builder.integrate_volumes();
 }
 
 GeneratedVolumes draw_primitive_volumes(const PaperParams& params, std::uint64_t seed, ProgressSink& progress) {
-  PaperBuilder probe(nullptr, params, seed);
-  probe.make_primitives();
-  const auto [lo, hi] = probe.z_extent();
-  CanvasShape shape = paper_shape(params);
-  shape.paper_depth = static_cast<int>(std::ceil(hi) - std::floor(lo));
-  shape.size_z = shape.paper_depth;
-  Canvas scratch(shape);
-  PaperBuilder builder(&scratch, params, seed, true);
-  builder.make_primitives();
+  float lo = 0.f, hi = 0.f;
+  {
+    PaperBuilder probe(params, seed, params.depth);
+    probe.make_primitives();
+    std::tie(lo, hi) = probe.z_extent();
+  }
+  // A volume deep enough to hold every primitive whole, drawn stripe by
+  // stripe and summed: no canvas (whose paper holds only densities in [0, 1]).
+  PaperBuilder builder(params, seed, static_cast<int>(std::ceil(hi) - std::floor(lo)), true);
   builder.lift(-std::floor(lo));
   progress.begin("paper primitives");
   const GeneratedVolumes v = builder.draw_volumes(progress);
   progress.end();
   return v;
+}
+
+std::size_t paper_generator_bytes(const PaperParams& p, int threads) {
+  const double fibers = double(std::max<std::int64_t>(0, p.pulp.count));
+  const double disks = double(std::max<std::int64_t>(0, p.talc.count));
+  const double length = std::max(0.0, p.pulp.length);
+  const double fibrils = p.pulp.fringe * length;  // per fiber, on average
+  // A fiber as make_fibers and bin_rods keep it: its rod and knots, its
+  // fibrils (two knots each), a placement per stripe it crosses.
+  const double knots = 3.0 * sizeof(float) * (std::ceil(1.3 * length / kKnotStep) + 1);
+  const double per_fiber = sizeof(Rod) + knots + fibrils * (sizeof(Rod) + 6 * sizeof(float)) +
+                           sizeof(Placement) * (std::min(length / kStripe, double(kBandStripes)) + 1 +
+                                                2 * fibrils);
+  // The fibers of a band: those whose x-range (up to 1.3 lengths plus the
+  // fibrils' reach) meets its columns.
+  const double band = kBandStripes * kStripe, reach = 1.3 * length + 6 * p.pulp.radius + 12;
+  const double band_share = p.size_x > 0 ? std::min(1.0, (band + reach) / p.size_x) : 1.0;
+  const double survey = fibers * (2 * sizeof(float) + 2 * sizeof(std::uint32_t));
+  const double disk_bytes = disks * (sizeof(Disk) + 2 * sizeof(Placement));
+  const double scratch = 2.0 * sizeof(float) * kStripe * std::max(p.size_y, 0) * std::max(p.depth, 0) * std::max(threads, 1);
+  return static_cast<std::size_t>(survey + fibers * band_share * per_fiber + disk_bytes + scratch);
 }
 
 PrimitiveShares primitive_shares(const PaperParams& p) {

@@ -39,6 +39,11 @@ CanvasShape paper_shape(const PaperParams& params);
 PaperStats generate_paper(Canvas& canvas, const PaperParams& params, std::uint64_t seed,
                           ProgressSink& progress = null_progress());
 
+/// Bytes generate_paper needs beside the canvas, at most: the survey of
+/// every fiber, the fibers of one band with their placements, the disks and
+/// a stripe's scratch per thread.
+std::size_t paper_generator_bytes(const PaperParams& params, int threads);
+
 /// Nominal shares of pulp and talc by the primitives' own volumes
 /// (pi r^2 L per fiber, pi R^2 t per disk): the terms of Table 1's volume(%).
 struct PrimitiveShares {

@@ -146,10 +146,8 @@ class Reconstruction {
       const int ci = i + taps[n].di, cj = j + taps[n].dj;
       const float w = taps[n].w;
       if (!c_.contains(ci, cj)) continue;
-      const std::size_t base = c_.paper_index(ci, cj, 0);
-      const float* pulp = c_.pulp_data() + base;
-      const float* talc = c_.talc_data() + base;
-      for (int k = 0; k < std::min(depth_, layers); ++k) occ_[k + 1] += w * (pulp[k] + talc[k]);
+      const float* paper = paper_occupancy(ci) + std::size_t(cj) * depth_;
+      for (int k = 0; k < std::min(depth_, layers); ++k) occ_[k + 1] += w * paper[k];
       if (!pigment) continue;
       const Canvas::PigmentColumn p = c_.pigment_column(ci, cj);
       if (!p.amount) continue;
@@ -215,10 +213,27 @@ class Reconstruction {
     out[0] = r[0], out[1] = r[1], out[2] = r[2];
   }
 
+  /// The paper occupancy of sheet column line x = ci (every j, z fastest),
+  /// unpacked once for the three lines a column's neighbourhood reads: each
+  /// voxel is read by up to nine taps, and the lines come in order.
+  const float* paper_occupancy(int ci) {
+    const std::size_t slot = std::size_t(ci % 3);
+    std::vector<float>& line = lines_[slot];
+    if (line_x_[slot] != ci) {
+      line.resize(std::size_t(c_.size_y()) * depth_);
+      const std::size_t first = c_.paper_index(ci, 0, 0);
+      for (std::size_t n = 0; n < line.size(); ++n) line[n] = c_.paper_occupancy(first + n);
+      line_x_[slot] = ci;
+    }
+    return line.data();
+  }
+
   const Canvas& c_;
   const PaperOptics& po_;
   const int depth_;
   std::vector<float> occ_, k_, s_;
+  std::vector<float> lines_[3];
+  int line_x_[3] = {-1, -1, -1};
 };
 
 }  // namespace

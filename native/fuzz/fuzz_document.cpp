@@ -32,7 +32,7 @@ void run(const std::string& text) {
   // A little paper so that accessibility and peel-off have edges to find.
   for (int i = 0; i < shape.size_x; ++i)
     for (int j = 0; j < shape.size_y; ++j)
-      if ((i / 3 + j / 2) % 2 == 0) drawing.canvas.pulp_data()[drawing.canvas.paper_index(i, j, 0)] = 0.9f;
+      if ((i / 3 + j / 2) % 2 == 0) drawing.canvas.set_paper(i, j, 0, 0.875f, 0.f);
   drawing.canvas.rebuild_height();
   apply_operations(drawing, doc);
 }

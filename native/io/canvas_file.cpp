@@ -110,18 +110,28 @@ using LeafMask = openvdb::util::NodeMask<3>;
 /// Voxel offset inside a leaf, as LeafNode stores it (z fastest).
 constexpr int leaf_offset(int di, int dj, int dk) { return (di << 6) | (dj << 3) | dk; }
 
-/// A streamed grid's leaves: fill(origin, values) at every candidate origin,
-/// made concurrently, kept where some voxel is active.
-template <class Value, class Fill>
-std::vector<StreamedLeaf> find_leaves(const std::vector<Coord>& candidates, const Fill& fill) {
-  std::vector<LeafMask> masks(candidates.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-    Value values[512];
-    for (std::size_t n = r.begin(); n < r.end(); ++n) masks[n] = fill(candidates[n], values);
-  });
+/// A streamed grid's leaves: fill(origin, values) at each of `count`
+/// candidate origins origin_of(n), made concurrently a chunk at a time, kept
+/// where some voxel is active. No list of candidates or of their masks: on a
+/// blank A4 sheet those would cost 50 MB beside the leaves.
+template <class Value, class OriginOf, class Fill>
+std::vector<StreamedLeaf> find_leaves(std::size_t count, const OriginOf& origin_of, const Fill& fill) {
+  constexpr std::size_t kChunk = 1 << 14;
   std::vector<StreamedLeaf> leaves;
-  for (std::size_t n = 0; n < candidates.size(); ++n)
-    if (!masks[n].isOff()) leaves.push_back({candidates[n], masks[n]});
+  leaves.reserve(count);  // at most one each: no regrowth, which would hold two copies at once
+  std::vector<StreamedLeaf> chunk(std::min(count, kChunk));
+  for (std::size_t first = 0; first < count; first += kChunk) {
+    const std::size_t size = std::min(kChunk, count - first);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size), [&](const tbb::blocked_range<std::size_t>& r) {
+      Value values[512];
+      for (std::size_t n = r.begin(); n < r.end(); ++n) {
+        chunk[n].origin = origin_of(first + n);
+        chunk[n].mask = fill(chunk[n].origin, values);
+      }
+    });
+    for (std::size_t n = 0; n < size; ++n)
+      if (!chunk[n].mask.isOff()) leaves.push_back(chunk[n]);
+  }
   return leaves;
 }
 
@@ -147,21 +157,21 @@ openvdb::GridBase::Ptr paper_grid(const Canvas& c, const openvdb::math::Transfor
       for (int dj = 0; dj < 8 && o.y() + dj < ny; ++dj) {
         const int i = o.x() + di, j = o.y() + dj;
         const Canvas::PigmentColumn column = c.pigment_column(i, j);
-        const float* pulp = c.pulp_data() + c.paper_index(i, j, 0);
-        const float* talc = c.talc_data() + c.paper_index(i, j, 0);
+        const std::size_t paper = c.paper_index(i, j, 0);
         for (int dk = 0; dk < 8 && o.z() + dk < depth; ++dk) {
           const int k = o.z() + dk;
-          const float v = render_paper_occupancy(pulp[k] + talc[k], column.amount ? column.amount_at(k) : 0.f, threshold);
+          const float v = render_paper_occupancy(c.paper_occupancy(paper + k), column.amount ? column.amount_at(k) : 0.f, threshold);
           if (v != 0.f) values[leaf_offset(di, dj, dk)] = v, mask.setOn(leaf_offset(di, dj, dk));
         }
       }
     return mask;
   };
-  std::vector<Coord> candidates;
-  for (int x = 0; x < nx; x += 8)
-    for (int y = 0; y < ny; y += 8)
-      for (int z = 0; z < depth; z += 8) candidates.emplace_back(x, y, z);
-  std::vector<StreamedLeaf> leaves = find_leaves<float>(candidates, fill);
+  // Every 8 x 8 x 8 block of the paper layers, x slowest and z fastest.
+  const std::size_t bx = (nx + 7) / 8, by = (ny + 7) / 8, bz = (depth + 7) / 8;
+  const auto origin_of = [by, bz](std::size_t n) {
+    return Coord(int(n / (by * bz)) * 8, int(n / bz % by) * 8, int(n % bz) * 8);
+  };
+  std::vector<StreamedLeaf> leaves = find_leaves<float>(bx * by * bz, origin_of, fill);
   return streamed_grid<FloatGrid>(kPaper, xform, std::move(leaves),
                                   [fill](const StreamedLeaf& leaf, std::uint32_t compression,
                                          std::string& scratch) -> const std::string& {
@@ -486,7 +496,7 @@ void check_regenerated_paper(const Canvas& c, const float* stored, const std::st
         for (int k = 0; k < depth; ++k) {
           const std::size_t n = c.paper_index(i, j, k);
           const float pigment = column.amount ? column.amount_at(k) : 0.f;
-          if (render_paper_occupancy(c.pulp_data()[n] + c.talc_data()[n], pigment, threshold) != stored[n]) {
+          if (render_paper_occupancy(c.paper_occupancy(n), pigment, threshold) != stored[n]) {
             std::int64_t none = -1;
             first_bad.compare_exchange_strong(none, static_cast<std::int64_t>(n));
           }
@@ -500,7 +510,7 @@ void check_regenerated_paper(const Canvas& c, const float* stored, const std::st
     bad_file(path, fmt::format("the paper this version makes from the file's document differs from the file's "
                                "(first at [{}, {}, {}]: {} stored, {} made): it cannot be continued exactly; "
                                "previews and renders still read it",
-                               i, j, k, stored[n], c.pulp_data()[n] + c.talc_data()[n]));
+                               i, j, k, stored[n], c.paper_occupancy(n)));
   }
 }
 
@@ -534,81 +544,134 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
     for (const auto& [name, type] : kFormat2Grids) find_grid(file, path, name, type);
   const CoordBBox paper = paper_bbox(c);
   const CoordBBox whole(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.size_z() - 1));
-  auto pigment = read_grid<FloatGrid>(file, path, kPigment, "float");
-  auto pigment_k = read_grid<Vec3SGrid>(file, path, kPigmentK, "vec3s");
-  auto pigment_s = read_grid<Vec3SGrid>(file, path, kPigmentS, "vec3s");
-  auto pigment_soluble = read_grid<FloatGrid>(file, path, kPigmentSoluble, "float");
-  auto pigment_binder = read_grid<FloatGrid>(file, path, kPigmentBinder, "float");
-  check_inside(*pigment, whole, path);
 
   // Format 2 stores the paper at render precision (io/render_paper.h): kept
   // as pulp (talc 0) when that is all the reader asks for, else the exact
   // paper is regenerated from the document and checked against it.
   LargeArray<float> stored_paper;
+  // Densities read into floats, then packed into the canvas
+  // (core/packed_paper.h) on the paper's grid of 1/4096: render precision's
+  // steps of 1/256 lie on it, as do format 1's exact densities (rounded to
+  // it, and talc to what pulp leaves, should a file hold others).
+  auto pack = [&c](const float* pulp, const float* talc) {  // format 1
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, c.paper_voxel_count(), 1 << 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t n = r.begin(); n < r.end(); ++n) {
+                          const int p = static_cast<int>(std::lround(pulp[n] * kPaperSteps));
+                          const int t = static_cast<int>(std::lround(talc[n] * kPaperSteps));
+                          c.set_paper_steps(n, p, std::min(t, kPaperSteps - p));
+                        }
+                      });
+  };
   if (header.version == 1) {
     auto pulp = read_grid<FloatGrid>(file, path, kPulp, "float");
     auto talc = read_grid<FloatGrid>(file, path, kTalc, "float");
     read_grid<FloatGrid>(file, path, kDensity, "float");  // derived; present in every format 1 file
     check_inside(*pulp, paper, path);
     check_inside(*talc, paper, path);
-    for (auto [grid, data] : {std::pair{pulp, c.pulp_data()}, std::pair{talc, c.talc_data()}}) {
+    LargeArray<float> pulp_data(c.paper_voxel_count()), talc_data(c.paper_voxel_count());
+    for (auto [grid, data] : {std::pair{pulp, pulp_data.data()}, std::pair{talc, talc_data.data()}}) {
       DenseZYX dense(paper, data);
       openvdb::tools::copyToDense(*grid, dense);
       check_unit_range(data, c.paper_voxel_count(), grid->getName().c_str(), path);
     }
+    pack(pulp_data.data(), talc_data.data());
   } else {
     auto stored = read_grid<FloatGrid>(file, path, kPaper, "float");
     check_inside(*stored, paper, path);
-    float* into = c.pulp_data();
     if (precision == PaperPrecision::Exact) {
       stored_paper = LargeArray<float>(c.paper_voxel_count());
-      into = stored_paper.data();
+      DenseZYX dense(paper, stored_paper.data());
+      openvdb::tools::copyToDense(*stored, dense);
+      check_unit_range(stored_paper.data(), c.paper_voxel_count(), kPaper, path);
+      regenerate_paper(*d, path);
+    } else {
+      // Leaf by leaf straight into the packed paper (its inactive voxels
+      // are 0 already): no sheet of floats between the file and the canvas.
+      std::vector<const FloatGrid::TreeType::LeafNodeType*> leaves;
+      stored->tree().getNodes(leaves);
+      std::atomic<bool> bad{false};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t n = r.begin(); n < r.end(); ++n)
+          for (auto it = leaves[n]->cbeginValueOn(); it; ++it) {
+            const float v = *it;
+            if (!(v >= 0.f && v <= 1.f)) {
+              bad.store(true);
+              continue;
+            }
+            const Coord ijk = it.getCoord();
+            c.set_paper_steps(c.paper_index(ijk.x(), ijk.y(), ijk.z()), static_cast<int>(std::lround(v * kPaperSteps)), 0);
+          }
+      });
+      if (bad) bad_file(path, fmt::format("grid '{}' has values outside [0, 1] or not finite", kPaper));
     }
-    DenseZYX dense(paper, into);
-    openvdb::tools::copyToDense(*stored, dense);
-    check_unit_range(into, c.paper_voxel_count(), kPaper, path);
-    if (precision == PaperPrecision::Exact) regenerate_paper(*d, path);
   }
 
-  auto ak = pigment_k->getConstAccessor();
-  auto as = pigment_s->getConstAccessor();
-  auto aw = pigment_soluble->getConstAccessor();
-  auto ab = pigment_binder->getConstAccessor();
-  for (auto it = pigment->cbeginValueOn(); it; ++it) {
-    const float amount = *it;
-    if (!(amount >= 0.f && amount <= 1.f))
-      bad_file(path, fmt::format("grid 'pigment' has amount {} at {}; amounts are in [0, 1]", amount,
-                                 it.getCoord().asVec3i().str()));
-    if (!it.isVoxelValue())
-      bad_file(path, "grid 'pigment' has active tiles; Pencilvox writes voxels only");
-    const Coord ijk = it.getCoord();
-    const openvdb::Vec3s k = ak.getValue(ijk), s = as.getValue(ijk);
-    for (int ch = 0; ch < 3; ++ch)
-      if (!std::isfinite(k[ch]) || !std::isfinite(s[ch]) || k[ch] < 0.f || s[ch] < 0.f)
-        bad_file(path, fmt::format("grids 'pigment_k'/'pigment_s' have a negative or non-finite value at {}",
-                                   ijk.asVec3i().str()));
-    const float soluble = aw.getValue(ijk), binder = ab.getValue(ijk);
-    // Both are amount x a share in [0, 1], so at most the amount (give or
-    // take the rounding of the sums that made them).
-    for (const auto& [name, value] : {std::pair{kPigmentSoluble, soluble}, std::pair{kPigmentBinder, binder}})
-      if (!(value >= 0.f && value <= amount * (1.f + 1e-4f)))
-        bad_file(path, fmt::format("grid '{}' has {} at {}, outside [0, pigment amount {}]", name, value,
-                                   ijk.asVec3i().str(), amount));
-    c.set_pigment(ijk.x(), ijk.y(), ijk.z(), {amount, {k[0], k[1], k[2]}, {s[0], s[1], s[2]}, soluble, binder});
+  // The pigment, one grid at a time, each freed before the next is read:
+  // the amounts first, then each channel into the voxels they made.
+  {
+    auto pigment = read_grid<FloatGrid>(file, path, kPigment, "float");
+    check_inside(*pigment, whole, path);
+    for (auto it = pigment->cbeginValueOn(); it; ++it) {
+      const float amount = *it;
+      if (!(amount >= 0.f && amount <= 1.f))
+        bad_file(path, fmt::format("grid 'pigment' has amount {} at {}; amounts are in [0, 1]", amount,
+                                   it.getCoord().asVec3i().str()));
+      if (!it.isVoxelValue())
+        bad_file(path, "grid 'pigment' has active tiles; Pencilvox writes voxels only");
+      const Coord ijk = it.getCoord();
+      PigmentVoxel v;
+      v.amount = amount;
+      c.set_pigment(ijk.x(), ijk.y(), ijk.z(), v);
+    }
   }
   // K and S only ever travel with pigment: optics where there is no pigment
   // would be dropped on the floor, so they are an error, not a detail.
-  auto pa = pigment->getConstAccessor();
-  auto only_with_pigment = [&](const auto& g) {
-    for (auto it = g.cbeginValueOn(); it; ++it)
-      if (pa.getValue(it.getCoord()) == 0.f)
-        bad_file(path, fmt::format("grid '{}' has a value at {} where there is no pigment", g.getName(),
-                                   it.getCoord().asVec3i().str()));
+  auto read_channel = [&](const auto& grid, auto&& put) {
+    for (auto it = grid.cbeginValueOn(); it; ++it) {
+      const Coord ijk = it.getCoord();
+      if (!c.contains(ijk.x(), ijk.y()) || ijk.z() < 0 || ijk.z() >= c.size_z() ||
+          c.pigment(ijk.x(), ijk.y(), ijk.z()).amount == 0.f)
+        bad_file(path, fmt::format("grid '{}' has a value at {} where there is no pigment", grid.getName(),
+                                   ijk.asVec3i().str()));
+      PigmentVoxel v = c.pigment(ijk.x(), ijk.y(), ijk.z());
+      put(v, *it, ijk);
+      c.set_pigment(ijk.x(), ijk.y(), ijk.z(), v);
+    }
   };
-  only_with_pigment(*pigment_k);
-  only_with_pigment(*pigment_s);
-  only_with_pigment(*pigment_soluble);
-  only_with_pigment(*pigment_binder);
+  auto optics_ok = [&](const openvdb::Vec3s& x, const Coord& ijk) {
+    for (int ch = 0; ch < 3; ++ch)
+      if (!std::isfinite(x[ch]) || x[ch] < 0.f)
+        bad_file(path, fmt::format("grids 'pigment_k'/'pigment_s' have a negative or non-finite value at {}",
+                                   ijk.asVec3i().str()));
+  };
+  read_channel(*read_grid<Vec3SGrid>(file, path, kPigmentK, "vec3s"),
+               [&](PigmentVoxel& v, const openvdb::Vec3s& k, const Coord& ijk) {
+                 optics_ok(k, ijk);
+                 v.k = {k[0], k[1], k[2]};
+               });
+  read_channel(*read_grid<Vec3SGrid>(file, path, kPigmentS, "vec3s"),
+               [&](PigmentVoxel& v, const openvdb::Vec3s& x, const Coord& ijk) {
+                 optics_ok(x, ijk);
+                 v.s = {x[0], x[1], x[2]};
+               });
+  // Both are amount x a share in [0, 1], so at most the amount (give or
+  // take the rounding of the sums that made them).
+  auto share_ok = [&](const char* name, float value, float amount, const Coord& ijk) {
+    if (!(value >= 0.f && value <= amount * (1.f + 1e-4f)))
+      bad_file(path, fmt::format("grid '{}' has {} at {}, outside [0, pigment amount {}]", name, value,
+                                 ijk.asVec3i().str(), amount));
+  };
+  read_channel(*read_grid<FloatGrid>(file, path, kPigmentSoluble, "float"),
+               [&](PigmentVoxel& v, float x, const Coord& ijk) {
+                 share_ok(kPigmentSoluble, x, v.amount, ijk);
+                 v.soluble = x;
+               });
+  read_channel(*read_grid<FloatGrid>(file, path, kPigmentBinder, "float"),
+               [&](PigmentVoxel& v, float x, const Coord& ijk) {
+                 share_ok(kPigmentBinder, x, v.amount, ijk);
+                 v.binder = x;
+               });
   if (stored_paper.size() != 0) check_regenerated_paper(c, stored_paper.data(), path);
   c.rebuild_height();
   return std::move(*d);

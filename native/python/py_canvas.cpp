@@ -23,11 +23,19 @@ py::array read_only(py::array a) {
 }
 
 /// A view of one dense paper array indexed [x, y, z].
-py::array paper_view(py::object owner, const Canvas& c, const float* data) {
-  const auto f = static_cast<py::ssize_t>(sizeof(float));
-  return read_only(py::array(py::dtype::of<float>(),
-                             {py::ssize_t(c.size_x()), py::ssize_t(c.size_y()), py::ssize_t(c.paper_depth())},
-                             {f * c.size_y() * c.paper_depth(), f * c.paper_depth(), f}, data, owner));
+/// The canvas packs its paper (core/packed_paper.h): these are float copies.
+py::array paper_copy(const Canvas& c, bool pulp) {
+  py::array_t<float> out({py::ssize_t(c.size_x()), py::ssize_t(c.size_y()), py::ssize_t(c.paper_depth())});
+  float* at = out.mutable_data();
+  {
+    py::gil_scoped_release unlocked;
+    for (std::size_t n = 0; n < c.paper_voxel_count(); ++n) {
+      float p, t;
+      c.paper_voxel(n, p, t);
+      at[n] = pulp ? p : t;
+    }
+  }
+  return read_only(out);
 }
 
 /// Which pigment channel a copy holds.
@@ -69,12 +77,12 @@ void bind_canvas(py::module_& m) {
                              "the drawing document (JSON text) that reproduces this canvas")
       .def_property_readonly("pulp", [](py::object self) {
         const Drawing& d = self.cast<const Drawing&>();
-        return paper_view(self, d.canvas, d.canvas.pulp_data());
-      }, "pulp density, read-only float32 view [x, y, z] over the paper layers (no copy)")
+        return paper_copy(d.canvas, true);
+      }, "pulp density, a read-only float32 copy [x, y, z] over the paper layers")
       .def_property_readonly("talc", [](py::object self) {
         const Drawing& d = self.cast<const Drawing&>();
-        return paper_view(self, d.canvas, d.canvas.talc_data());
-      }, "talc density, read-only float32 view [x, y, z] over the paper layers (no copy)")
+        return paper_copy(d.canvas, false);
+      }, "talc density, a read-only float32 copy [x, y, z] over the paper layers")
       .def_property_readonly("height", [](py::object self) {
         const Drawing& d = self.cast<const Drawing&>();
         const auto s = static_cast<py::ssize_t>(sizeof(std::uint16_t));

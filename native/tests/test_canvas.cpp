@@ -28,7 +28,7 @@ TEST(Canvas, PaperLayoutIsXSlowestZFastest) {
   EXPECT_EQ(c.paper_index(0, 0, 1), 1u);
   EXPECT_EQ(c.paper_index(0, 1, 0), 4u);
   EXPECT_EQ(c.paper_index(1, 0, 0), 12u);
-  c.pulp_data()[c.paper_index(2, 1, 3)] = 0.25f;
+  c.set_paper(2, 1, 3, 0.25f, 0.f);
   EXPECT_FLOAT_EQ(c.pulp(2, 1, 3), 0.25f);
   EXPECT_FLOAT_EQ(c.pulp(2, 1, 5), 0.f);  // above the paper
 }
@@ -102,10 +102,9 @@ TEST(Canvas, ATileHoldsOnlyTheLayersItsPigmentSpans) {
 
 TEST(Canvas, HeightIsOnePlusHighestSolidVoxel) {
   Canvas c(shape(3, 3, 4, 6));
-  c.pulp_data()[c.paper_index(1, 1, 0)] = 1.f;
-  c.pulp_data()[c.paper_index(1, 1, 2)] = 0.3f;
-  c.talc_data()[c.paper_index(1, 1, 2)] = 0.2f;  // 0.5: solid at the default threshold
-  c.pulp_data()[c.paper_index(2, 2, 1)] = 0.49f;
+  c.set_paper(1, 1, 0, 1.f, 0.f);
+  c.set_paper(1, 1, 2, 1229 * kPaperStep, 819 * kPaperStep);  // 0.5: solid at the default threshold
+  c.set_paper(2, 2, 1, 2007 * kPaperStep, 0.f);                 // 0.49
   c.rebuild_height();
   EXPECT_EQ(c.height(1, 1), 3);
   EXPECT_EQ(c.height(2, 2), 0);

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -62,9 +63,8 @@ TEST_F(CanvasFile, RoundTripIsExact) {
   ASSERT_EQ(a.size_z(), b.size_z());
   ASSERT_EQ(a.paper_depth(), b.paper_depth());
   EXPECT_EQ(a.shape().voxel_size_mm, b.shape().voxel_size_mm);
-  const std::size_t bytes = a.paper_voxel_count() * sizeof(float);
-  EXPECT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.talc_data(), b.talc_data(), bytes), 0);
+  ASSERT_EQ(a.packed_paper_bytes(), b.packed_paper_bytes());
+  EXPECT_EQ(std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()), 0);
   EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
   EXPECT_EQ(a.total_pigment(), b.total_pigment());
   for (auto [i, j, k] : {std::tuple{10, 20, 5}, std::tuple{255, 191, 9}}) {
@@ -81,7 +81,7 @@ TEST_F(CanvasFile, RoundTripIsExact) {
   // And once more: what was read writes the same grids.
   write_drawing_vdb(r, path("b.vdb"));
   const Drawing r2 = read_drawing_vdb(path("b.vdb"));
-  EXPECT_EQ(std::memcmp(r2.canvas.pulp_data(), a.pulp_data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(r2.canvas.packed_paper(), a.packed_paper(), a.packed_paper_bytes()), 0);
 }
 
 TEST_F(CanvasFile, ListsEveryGridWithItsType) {
@@ -99,6 +99,22 @@ TEST_F(CanvasFile, ListsEveryGridWithItsType) {
 }
 
 namespace {
+/// Copies a file with voxel (0, 0, 0) of its float grid `name` set to
+/// `value`: a value no canvas can hold (the canvas keeps densities in [0, 1]).
+void set_voxel_in_file(const std::string& from, const std::string& to, const std::string& name, float value) {
+  openvdb::initialize();
+  openvdb::io::File in(from);
+  in.open(false);
+  const openvdb::MetaMap::Ptr meta = in.getMetadata();
+  const openvdb::GridPtrVecPtr grids = in.getGrids();
+  in.close();
+  for (const auto& g : *grids)
+    if (g->getName() == name) openvdb::gridPtrCast<openvdb::FloatGrid>(g)->tree().setValue(openvdb::Coord(0, 0, 0), value);
+  openvdb::io::File out(to);
+  out.write(*grids, *meta);
+  out.close();
+}
+
 std::string source_data(const std::string& name) { return std::string(PENCILVOX_SOURCE_DIR) + "/native/tests/data/" + name; }
 
 /// `optics`: compare K and S too; without, only where the pigment lies and
@@ -107,9 +123,8 @@ void expect_same_canvas(const Canvas& a, const Canvas& b, bool optics = true) {
   ASSERT_EQ(a.size_x(), b.size_x());
   ASSERT_EQ(a.size_y(), b.size_y());
   ASSERT_EQ(a.size_z(), b.size_z());
-  const std::size_t bytes = a.paper_voxel_count() * sizeof(float);
-  EXPECT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.talc_data(), b.talc_data(), bytes), 0);
+  ASSERT_EQ(a.packed_paper_bytes(), b.packed_paper_bytes());
+  EXPECT_EQ(std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()), 0);
   EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
   std::size_t voxels = 0, differ = 0;
   a.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& p) {
@@ -213,9 +228,7 @@ TEST_F(CanvasFile, TheCheapCheckReadsNoVoxels) {
   write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
   EXPECT_NO_THROW(check_drawing_vdb(path("a.vdb")));
   // A voxel out of range passes the check (no voxel is read) and fails the read.
-  Drawing d = drawing_with_pigment();
-  d.canvas.pulp_data()[0] = 2.f;
-  write_drawing_vdb(d, path("bad-voxel.vdb"));
+  set_voxel_in_file(path("a.vdb"), path("bad-voxel.vdb"), "paper", 2.f);
   EXPECT_NO_THROW(check_drawing_vdb(path("bad-voxel.vdb")));
   EXPECT_NE(error_of(path("bad-voxel.vdb")).find("outside [0, 1]"), std::string::npos);
   // What the check can see, it refuses as the read does.

@@ -53,8 +53,8 @@ TEST(Eraser, LowersPigmentInsideTheEllipseOnlyAndKeepsThePaper) {
   const Drawing before = draw_document(doc(""));
   Drawing after = draw_document(doc(pat(0.7, 0.6)));
   const Canvas &a = before.canvas, &b = after.canvas;
-  ASSERT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), a.paper_voxel_count() * 4), 0);
-  ASSERT_EQ(std::memcmp(a.talc_data(), b.talc_data(), a.paper_voxel_count() * 4), 0);
+  ASSERT_EQ(a.packed_paper_bytes(), b.packed_paper_bytes());
+  ASSERT_EQ(std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()), 0);
   double inside_before = 0, inside_after = 0;
   for (int j = 0; j < a.size_y(); ++j)
     for (int i = 0; i < a.size_x(); ++i) {
@@ -153,8 +153,8 @@ TEST(Eraser, EmptiesWholeVoxelsFromTheTopDownAndNeverPassesBarePaper) {
   const Drawing before = draw_document(doc(""));
   const Drawing after = erased(pat(0.8, 0.9, 4));
   const Canvas &a = before.canvas, &b = after.canvas;
-  ASSERT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), a.paper_voxel_count() * 4), 0);
-  ASSERT_EQ(std::memcmp(a.talc_data(), b.talc_data(), a.paper_voxel_count() * 4), 0);
+  ASSERT_EQ(a.packed_paper_bytes(), b.packed_paper_bytes());
+  ASSERT_EQ(std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()), 0);
   // Only columns the probe reaches, on the sheet as the pat came down.
   const OdaField oda = compute_oda({a.height_data(), a.size_x(), a.size_y()}, {0, 0, a.size_x(), a.size_y()}, 4.f);
   int emptied = 0, changed_columns = 0;

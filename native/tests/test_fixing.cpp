@@ -22,7 +22,7 @@ Canvas empty_canvas(int nx, int ny) {
 
 /// Fills column (i, j) with `matter` (talc or pulp) up to layer `height` - 1.
 void column(Canvas& c, int i, int j, int height, bool talc) {
-  for (int k = 0; k < height; ++k) (talc ? c.talc_data() : c.pulp_data())[c.paper_index(i, j, k)] = 1.f;
+  for (int k = 0; k < height; ++k) c.set_paper(i, j, k, talc ? 0.f : 1.f, talc ? 1.f : 0.f);
   c.update_height(i, j);
 }
 

@@ -37,7 +37,7 @@ TEST(MemoryEstimate, CountsTheTilesAStrokeReaches) {
   // On a big sheet, a small share of its paper: a blank A4 at 0.04 mm.
   const MemoryEstimate a4 = estimate_memory(parse_document(
       R"({"format": "pencilvox.drawing/1", "paper": {"preset": "table1-1", "size": [5250, 7425], "voxel_size_mm": 0.04}})"));
-  EXPECT_LT(a4.export_bytes, a4.paper / 10);
+  EXPECT_LT(a4.export_bytes, a4.paper / 5);
 }
 
 TEST(MemoryEstimate, WateringAddsTilesOnlyWhereItMeetsPigment) {

@@ -21,9 +21,8 @@ using pencilvox::testing::small_paper_document;
 namespace {
 
 bool same_paper(const Canvas& a, const Canvas& b) {
-  const std::size_t bytes = a.paper_voxel_count() * sizeof(float);
-  return a.paper_voxel_count() == b.paper_voxel_count() && std::memcmp(a.pulp_data(), b.pulp_data(), bytes) == 0 &&
-         std::memcmp(a.talc_data(), b.talc_data(), bytes) == 0;
+  return a.packed_paper_bytes() == b.packed_paper_bytes() &&
+         std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()) == 0;
 }
 
 Drawing paper_with_threads(const Document& doc, int threads) {
@@ -51,17 +50,24 @@ TEST(Paper, TalcOnlyFillsWhatPulpLeavesFree) {
   const Canvas& b = no_talc.canvas;
   double talc_sum = 0;
   for (std::size_t n = 0; n < a.paper_voxel_count(); ++n) {
+    float pa, ta, pb, tb;
+    a.paper_voxel(n, pa, ta);
+    b.paper_voxel(n, pb, tb);
     // P stays as it was: (L - P) U P never moves pulp.
-    ASSERT_EQ(a.pulp_data()[n], b.pulp_data()[n]);
-    ASSERT_LE(a.pulp_data()[n] + a.talc_data()[n], 1.f + 1e-6f);
-    ASSERT_GE(a.talc_data()[n], 0.f);
-    ASSERT_EQ(b.talc_data()[n], 0.f);
-    talc_sum += a.talc_data()[n];
+    ASSERT_EQ(pa, pb);
+    ASSERT_LE(pa + ta, 1.f + 1e-6f);
+    ASSERT_GE(ta, 0.f);
+    ASSERT_EQ(tb, 0.f);
+    talc_sum += ta;
   }
   EXPECT_GT(talc_sum / double(a.paper_voxel_count()), 0.05);
   // Where pulp is saturated there is no room, hence no talc.
   for (std::size_t n = 0; n < a.paper_voxel_count(); ++n)
-    if (a.pulp_data()[n] == 1.f) ASSERT_EQ(a.talc_data()[n], 0.f);
+  {
+    float p, t;
+    a.paper_voxel(n, p, t);
+    if (p == 1.f) ASSERT_EQ(t, 0.f);
+  }
 }
 
 TEST(Paper, CompositionMatchesTheGrids) {
@@ -69,7 +75,11 @@ TEST(Paper, CompositionMatchesTheGrids) {
   const Canvas& c = d.canvas;
   const Composition comp = measure_composition(c);
   double pulp = 0, talc = 0;
-  for (std::size_t n = 0; n < c.paper_voxel_count(); ++n) pulp += c.pulp_data()[n], talc += c.talc_data()[n];
+  for (std::size_t n = 0; n < c.paper_voxel_count(); ++n) {
+    float p, t;
+    c.paper_voxel(n, p, t);
+    pulp += p, talc += t;
+  }
   const double volume = double(c.size_x()) * c.size_y() * c.paper_depth();
   EXPECT_NEAR(comp.pulp_share, pulp / volume, 1e-9);
   EXPECT_NEAR(comp.talc_share, talc / volume, 1e-9);
@@ -233,7 +243,7 @@ TEST(Paper, MemoryLimitNamesTheSize) {
     make_paper(doc, null_progress(), std::size_t(1) << 30);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("30000 x 30000 x 200 canvas needs 1342.81 GiB, more than the limit of 1.00 GiB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("30000 x 30000 x 200 canvas needs 504.62 GiB, more than the limit of 1.00 GiB"), std::string::npos) << e.what();
   }
 }
 

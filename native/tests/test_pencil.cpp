@@ -348,7 +348,7 @@ TEST(Pencil, PeelOffShavingsDropOntoTheMaterialBelow) {
   auto pit = [](int i) { return i % 6 == 0; };
   for (int i = 0; i < 64; ++i)
     for (int j = 0; j < 16; ++j)
-      for (int k = 0; k < (pit(i) ? 1 : 4); ++k) c.talc_data()[c.paper_index(i, j, k)] = 1.f;
+      for (int k = 0; k < (pit(i) ? 1 : 4); ++k) c.set_paper(i, j, k, 0.f, 1.f);
   c.rebuild_height();
   PencilStroke s;
   s.width = 4;

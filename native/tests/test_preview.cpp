@@ -93,7 +93,7 @@ TEST(Preview, ThickPaperShowsItsLooksColor) {
   CanvasShape shape;
   shape.size_x = 8, shape.size_y = 8, shape.paper_depth = 6, shape.size_z = 8;
   Canvas c(shape);
-  std::fill(c.pulp_data(), c.pulp_data() + c.paper_voxel_count(), 1.f);
+  for (std::size_t n = 0; n < c.paper_voxel_count(); ++n) c.set_paper_steps(n, kPaperSteps, 0);
   c.rebuild_height();
   for (const std::string name : {"white", "brown", "washi"}) {
     PreviewOptions o;

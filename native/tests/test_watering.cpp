@@ -178,8 +178,8 @@ TEST(Watering, EvensThePatchOutAndKeepsThePaper) {
   const Drawing before = draw_document(doc(patch("red")));
   const Drawing after = draw_document(doc(patch("red") + "," + water()));
   const Canvas &a = before.canvas, &b = after.canvas;
-  ASSERT_EQ(std::memcmp(a.pulp_data(), b.pulp_data(), a.paper_voxel_count() * 4), 0);
-  ASSERT_EQ(std::memcmp(a.talc_data(), b.talc_data(), a.paper_voxel_count() * 4), 0);
+  ASSERT_EQ(a.packed_paper_bytes(), b.packed_paper_bytes());
+  ASSERT_EQ(std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()), 0);
   const double cv_before = patch_cv(a), cv_after = patch_cv(b);
   EXPECT_LT(cv_after, 0.8 * cv_before) << "before " << cv_before << ", after " << cv_after;
   // Nothing moves outside the brush.
@@ -527,7 +527,7 @@ TEST(Watering, CarriesAnEvenLayerOnFlatPaperAsAWhole) {
   CanvasShape shape;
   shape.size_x = 200, shape.size_y = 140, shape.paper_depth = 2, shape.size_z = 8;
   Canvas canvas(shape);
-  std::fill(canvas.pulp_data(), canvas.pulp_data() + canvas.paper_voxel_count(), 1.f);
+  for (std::size_t n = 0; n < canvas.paper_voxel_count(); ++n) canvas.set_paper_steps(n, kPaperSteps, 0);
   const PigmentVoxel layer{0.6f, {0.6f, 0.3f, 0.1f}, {0.1f, 0.1f, 0.1f}, 0.6f, 0.f};
   for (int j = 0; j < shape.size_y; ++j)
     for (int i = 0; i < shape.size_x; ++i) canvas.set_pigment(i, j, 2, layer);

@@ -18,13 +18,15 @@ def small():
     return pv.draw(json.dumps(SMALL))
 
 
-def test_arrays_are_views_of_the_canvas_not_copies(small):
-    pulp = small.pulp
-    assert pulp.shape == (256, 192, 6) and pulp.dtype == np.float32
-    assert pulp.base is small
-    assert not pulp.flags.writeable
-    # Two views see the same memory.
-    assert np.shares_memory(small.pulp, pulp)
+def test_the_height_is_a_view_and_the_packed_paper_comes_as_float_copies(small):
+    # The canvas packs pulp and talc in 3 bytes a voxel (core/packed_paper.h):
+    # Python gets read-only float copies of them, the height field as a view.
+    pulp, talc = small.pulp, small.talc
+    assert pulp.shape == talc.shape == (256, 192, 6) and pulp.dtype == talc.dtype == np.float32
+    assert not pulp.flags.writeable and not np.shares_memory(small.pulp, pulp)
+    assert np.array_equal(small.pulp, pulp)
+    # The densities lie on the paper's grid of 1/4096, with pulp + talc <= 1.
+    assert np.array_equal(np.round(pulp * 4096) / 4096, pulp) and (pulp + talc <= 1).all()
     assert small.height.shape == (256, 192)
     assert small.height.base is small
 

@@ -219,13 +219,13 @@ def test_a_sheet_too_big_for_memory_is_refused_before_allocating(cli, dirs):
     (inputs / "doc.json").write_text(paper(size=[30000, 30000], depth=200))
     before = listing(out)
     r = run_cli("-q", "draw", inputs / "doc.json", "-o", out / "x.vdb")
-    # 30000 x 30000 columns x (2 x 4 bytes x 200 layers + 2 bytes): paper 1342.8 GiB, and the
+    # 30000 x 30000 columns x (3 bytes x 200 layers + 2 bytes): paper 504.6 GiB, and the
     # generator's scratch (the export streams its leaves: less).
     check_refused(r, out, before, "this drawing needs about ")
-    assert "(paper 1342.8, scratch " in r.stderr and "--max-memory 16 GiB" in r.stderr, r
+    assert "(paper 504.6, scratch " in r.stderr and "--max-memory 16 GiB" in r.stderr, r
     assert r.max_rss_kb < 200 * 1024, "refused, yet it used %d KB" % r.max_rss_kb
     r = run_cli("-q", "paper", "--size", "30000x30000", "--depth", "200", "-o", out / "x.vdb")
-    check_refused(r, out, before, "(paper 1342.8, scratch ")
+    check_refused(r, out, before, "(paper 504.6, scratch ")
     assert r.max_rss_kb < 200 * 1024
 
 

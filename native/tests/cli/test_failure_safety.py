@@ -116,11 +116,12 @@ def test_refused_run_leaves_the_previous_file_intact(previous):
 
 
 def test_max_memory_refuses_a_canvas_with_the_size_it_needs(cli, tmp_path):
-    # The small preset (256 x 192 x 6): a paper of 2.3 MiB, its export, and the
-    # process itself (its libraries, ~130 MB) make a peak of some 160 MB.
+    # The small preset (256 x 192 x 6): a paper of 0.9 MiB (3 bytes a voxel),
+    # its export, and the process itself (its libraries, ~130 MB) make a peak
+    # of some 130 MB.
     r = run_cli("--max-memory", "0.1", "paper", "--preset", "small", "-o", tmp_path / "x.vdb")
     assert r.returncode == 2 and len(r.stderr_lines) == 1, r
-    assert re.fullmatch(r"pencilvox: this drawing needs about 1\d\d\.\d MiB at its peak \(paper 2\.3 MiB, "
+    assert re.fullmatch(r"pencilvox: this drawing needs about 1\d\d\.\d MiB at its peak \(paper 0\.9 MiB, "
                         r"export \d+\.\d MiB, process 1\d\d\.\d MiB\), more than --max-memory 102\.4 MiB; use a "
                         r"larger voxel size, a smaller sheet, or raise --max-memory", r.stderr_lines[0]), r
     assert listing(tmp_path) == []
@@ -132,7 +133,7 @@ def test_max_memory_refuses_a_canvas_with_the_size_it_needs(cli, tmp_path):
 def test_max_memory_applies_to_canvases_read_back(cli, tmp_path, small_canvas):
     doc = tmp_path / "doc.json"
     doc.write_text('{"format": "pencilvox.drawing/1"}')
-    r = run_cli("-q", "--max-memory", "0.000005", "draw", doc, "--from", small_canvas, "-o", tmp_path / "y.vdb")
+    r = run_cli("-q", "--max-memory", "0.000003", "draw", doc, "--from", small_canvas, "-o", tmp_path / "y.vdb")
     assert r.returncode == 2, r
-    assert len(r.stderr_lines) == 1 and "a 16 x 12 x 6 canvas needs 9.4 KiB, more than the limit of 5.2 KiB" in r.stderr, r
+    assert len(r.stderr_lines) == 1 and "a 16 x 12 x 6 canvas needs 3.8 KiB, more than the limit of 3.1 KiB" in r.stderr, r
     assert not (tmp_path / "y.vdb").exists()

@@ -68,10 +68,10 @@ def test_the_a4_drawing_is_refused_under_a_lower_limit_not_killed(cli, tmp_path)
     doc = tmp_path / "a4.json"
     doc.write_text(json.dumps(hatch_document(5250, 7425, 20000, 80, 0.4, voxel_size_mm=0.04)))
     start = time.monotonic()
-    r = run_cli("--max-memory", "4", "draw", doc, "-o", tmp_path / "a4.vdb", timeout=30)
+    r = run_cli("--max-memory", "3", "draw", doc, "-o", tmp_path / "a4.vdb", timeout=30)
     assert r.returncode == 2 and len(r.stderr_lines) == 1, r
-    assert "GiB at its peak" in r.stderr and "more than --max-memory 4 GiB" in r.stderr, r
+    assert "GiB at its peak" in r.stderr and "more than --max-memory 3 GiB" in r.stderr, r
     estimate = float(r.stderr.split("needs about ")[1].split(" GiB")[0])
-    assert 4 < estimate <= 8, r
+    assert 3 < estimate <= 8, r
     assert time.monotonic() - start < 10 and r.max_rss_kb < 400 * 1024, r
     assert not (tmp_path / "a4.vdb").exists()
