@@ -201,14 +201,23 @@ def canvas_missing(scene):
     return not os.path.isfile(os.path.join(cache_dir(scene), bake_job.CANVAS_FILE))
 
 
-def preview_image(context):
-    """The preview of the scene's baked canvas as the image "Pencilvox Preview"."""
+def preview_job(context):
+    """A function that makes the preview array of the scene's baked canvas
+    without bpy (so it may run on a thread: the module releases the GIL in
+    its long calls); BakeError now if nothing was baked."""
     pv = _solver()
     scene = context.scene
     canvas_path, _ = bake_job.canvas_paths(cache_dir(scene, context))
-    d = bake_job.cached_canvas(canvas_path)
-    if d is None:
-        if not os.path.isfile(canvas_path):
-            raise BakeError("Nothing baked yet: press Bake first")
-        d = pv.read_vdb(canvas_path)
-    return preview.set_preview_image(pv.preview(d, paper=scene.pencilvox.paper))
+    cached = bake_job.cached_canvas(canvas_path)
+    if cached is None and not os.path.isfile(canvas_path):
+        raise BakeError("Nothing baked yet: press Bake first")
+    paper = scene.pencilvox.paper
+
+    def make():
+        return bake_job.sheet_preview(pv, cached if cached is not None else pv.read_vdb(canvas_path), paper)
+    return make
+
+
+def preview_image(context):
+    """The preview of the scene's baked canvas as the image "Pencilvox Preview"."""
+    return preview.set_preview_image(preview_job(context)())

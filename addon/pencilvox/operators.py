@@ -13,6 +13,7 @@ other module defines one.  Failures are reported through reporting.py
 (``@reports_failure`` and ``with fail_on(...)``).
 """
 import json
+import threading
 
 import bpy
 from bpy_extras.io_utils import ImportHelper
@@ -104,6 +105,16 @@ def _redraw(context):
                 area.tag_redraw()
 
 
+# The thread of a preview the panel asked for: no bake may change the canvas
+# it reads until it is done.
+_PREVIEW = {"thread": None}
+
+
+def preview_running():
+    t = _PREVIEW["thread"]
+    return t is not None and t.is_alive()
+
+
 class PENCILVOX_OT_bake(bpy.types.Operator):
     """Apply the new strokes to the canvas in the background (Esc cancels and keeps the previous result)"""
     bl_idname = "pencilvox.bake"
@@ -114,7 +125,7 @@ class PENCILVOX_OT_bake(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bake.running_job() is None and context.scene is not None
+        return bake.running_job() is None and not preview_running() and context.scene is not None
 
     def _prepare(self, context):
         """The job of the next bake; a BakeError fails the operator, its message
@@ -247,21 +258,70 @@ class PENCILVOX_OT_restore_canvas(bpy.types.Operator):
 # -- preview and render ----------------------------------------------------------
 
 class PENCILVOX_OT_preview(bpy.types.Operator):
-    """Native top-down preview of the baked canvas (instant), shown in an Image Editor"""
+    """Native top-down preview of the baked canvas, shown in an Image Editor"""
     bl_idname = "pencilvox.preview"
     bl_label = "Preview"
 
     @classmethod
     def poll(cls, context):
-        return bake.running_job() is None
+        return bake.running_job() is None and not preview_running()
+
+    _timer = None
 
     @reports_failure
     def execute(self, context):
         with fail_on(bake.BakeError, ValueError, RuntimeError):
             img = bake.preview_image(context)
+        return self._show(context, img)
+
+    def _show(self, context, img):
         preview.show_in_image_editor(context, img)
         self.report({'INFO'}, "Preview %d x %d" % tuple(img.size))
         return {'FINISHED'}
+
+    @reports_failure
+    def invoke(self, context, event):
+        # From the panel, on a thread: an A4 sheet's preview takes seconds,
+        # and the interface keeps drawing meanwhile.
+        with fail_on(bake.BakeError, ValueError, RuntimeError):
+            make = bake.preview_job(context)
+        self._result = {}
+
+        def run():
+            try:
+                self._result["rgb"] = make()
+            except Exception as exc:   # reported on the main thread
+                self._result["error"] = exc
+        self._thread = threading.Thread(target=run, name="pencilvox-preview", daemon=True)
+        _PREVIEW["thread"] = self._thread
+        self._thread.start()
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        if context.workspace is not None:
+            context.workspace.status_text_set("Pencilvox: making the preview...")
+        return {'RUNNING_MODAL'}
+
+    @reports_failure
+    def modal(self, context, event):
+        if event.type != 'TIMER' or self._thread.is_alive():
+            return {'PASS_THROUGH'}
+        self._stop(context)
+        if "error" in self._result:   # raised on the thread: reported as execute() would
+            with fail_on(bake.BakeError, ValueError, RuntimeError):
+                raise self._result["error"]
+        return self._show(context, preview.set_preview_image(self._result["rgb"]))
+
+    def _stop(self, context):
+        context.window_manager.event_timer_remove(self._timer)
+        self._timer = None
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+
+    def cancel(self, context):   # Blender closes the window / loads a file
+        self._thread.join()
+        if self._timer is not None:
+            self._stop(context)
 
 
 class PENCILVOX_OT_render(bpy.types.Operator):

@@ -12,7 +12,7 @@ Pencilvox       draw on the sheet, tool buttons, Bake / Preview / Render, status
 import bpy
 
 from . import bake, drawing, native
-from .core import sheet_memory
+from .core import sheet_memory, viewport
 from .core import gp_strokes as gs
 from .gpencil import api as gp
 
@@ -136,6 +136,9 @@ class PENCILVOX_PT_paper(_Panel, bpy.types.Panel):
             row = layout.row()
             row.alignment = 'RIGHT'
             row.label(text="Blank sheet: about %s to bake" % sheet_memory.in_words(need), icon='MEMORY')
+        line = viewport.too_big_line(sh.size_x, sh.size_y, sh.depth)
+        if line:
+            _wrapped(layout.column(align=True), line, context)
         layout.prop(sh, "depth")
         layout.prop(sh, "seed")
         # Full width: the looks' names do not fit the split layout's value column.

@@ -16,7 +16,7 @@ import bpy
 
 from .core import bake_job
 from .core import canvas_info as ci
-from .core import cycles_workaround
+from .core import cycles_workaround, viewport
 from .core.canvas_info import CanvasFileError
 
 PROP_KEYS = ("size_x", "size_y", "size_z", "voxel_size_mm")
@@ -229,7 +229,26 @@ def import_canvas(filepath, collection=None, name=None, material=True, **shading
         bpy.data.volumes.remove(vol)
         raise
     ob = _link_object(name, vol, collection or bpy.context.scene.collection, "pencilvox_canvas")
+    fit_viewport_display(ob, info)
     return ob, info
+
+
+BOUNDS_KEY = "pencilvox_bounds_only"
+
+
+def fit_viewport_display(ob, info):
+    """A volume too big for the viewport's 3D texture (core/viewport.py) shows
+    its bounds, not an error: the sheet plane's preview shows the drawing.
+    Put back when a reload makes it fit (only if Pencilvox changed it)."""
+    if info is None or info.size_x is None:
+        return
+    fits = viewport.volume_fits(info.size_x, info.size_y, info.size_z)
+    if not fits and ob.display_type != 'BOUNDS':
+        ob.display_type = 'BOUNDS'
+        ob[BOUNDS_KEY] = True
+    elif fits and ob.get(BOUNDS_KEY):
+        ob.display_type = 'TEXTURED'
+        del ob[BOUNDS_KEY]
 
 
 # Blender 4.2+ (measured in 4.5 and 5.0) keeps every .vdb it has read in a
@@ -313,6 +332,7 @@ def reload_canvas(ob, view_layer=None, filepath=None):
     if cycles_workaround.max_offset_voxels(vol.name, info.voxel_size_m, info.active_dims) > \
             cycles_workaround.DEFAULT_TOLERANCE_VOXELS:
         vol.name = volume_data_name(vol.name, info, exclude=vol)
+    fit_viewport_display(ob, info)
     view_layer.update()
     return info
 
@@ -337,6 +357,7 @@ def update_volumes(context, cache, paper_rewritten=True):
         paper = _link_object(PAPER_OBJECT, vol, scene_setup.target_collection(scene), "pencilvox_canvas")
         s.paper_object = paper
         _load_grids(paper.data, canvas_path)
+        fit_viewport_display(paper, info)
     elif paper_rewritten or source_path(paper.data) != os.path.abspath(canvas_path):
         reload_canvas(paper, view_layer, filepath=canvas_path)
         for mat in paper.data.materials:
@@ -353,6 +374,7 @@ def update_volumes(context, cache, paper_rewritten=True):
         pig = _link_object(PIGMENT_OBJECT, vol, scene_setup.target_collection(scene), "pencilvox_pigment")
         s.pigment_object = pig
         _load_grids(pig.data, pigment_path)
+        fit_viewport_display(pig, info)
     else:
         reload_canvas(pig, view_layer, filepath=pigment_path)
     view_layer.update()

@@ -21,7 +21,8 @@ def test_the_paper_sizes_grow_with_the_sheet_and_state_their_voxels(pv):
     assert [round(v * dd.PRESET_VOXEL_SIZES["a4"]) for v in size] == [210, 297]
     text = sheet_memory.preset_tooltip(pv, "a4", size, "A4")
     assert text.startswith("A4. Sets the sheet to 5250 x 7425 voxels of 0.04 mm; a blank bake needs about ")
-    assert text.endswith(" GiB")
+    need = sheet_memory.blank_bake_bytes(pv, "a4", size, 6, dd.PRESET_VOXEL_SIZES["a4"])
+    assert text.endswith("needs about " + sheet_memory.in_words(need)), text
 
 
 def test_without_the_module_or_for_a_refused_sheet_there_is_no_figure(pv):

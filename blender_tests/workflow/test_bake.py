@@ -255,3 +255,28 @@ def test_rebake_shows_the_new_pigment_in_blender(sheet, pv):
     bpy.context.view_layer.update()
     vs = s.sheet.voxel_size_mm / 1000.0
     assert before < 20 * vs < 48 * vs < top_y(), (before / vs, top_y() / vs)
+
+
+def test_a_sheet_too_big_for_a_3d_texture_shows_its_preview(sheet, pv):
+    """Past the viewport's 3D texture (core/viewport.py) the volumes show their
+    bounds, not "Could not allocate 3D texture", and the sheet plane shows the
+    preview, at most 4096 pixels on its longer side; a sheet that fits again
+    gets its volumes back."""
+    from pencilvox.core import viewport
+    s = sheet.pencilvox
+    s.sheet.size_x, s.sheet.size_y = 4200, 40        # wider than a 3D texture and than the preview cap
+    assert bpy.ops.pencilvox.new_drawing() == {'FINISHED'}
+    add_stroke(sheet, "pencil", [(100, 20), (4100, 20)], line_width=8)
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}, s.bake.status
+    for ob in (s.paper_object, s.pigment_object):
+        assert ob.display_type == 'BOUNDS', ob.name
+    assert tuple(bpy.data.images["Pencilvox Preview"].size) == viewport.preview_size(4200, 40) == (4096, 39)
+    assert bpy.ops.pencilvox.preview() == {'FINISHED'}
+    assert tuple(bpy.data.images["Pencilvox Preview"].size) == (4096, 39)
+
+    s.sheet.size_x, s.sheet.size_y = 96, 64
+    assert bpy.ops.pencilvox.new_drawing() == {'FINISHED'}
+    assert bpy.ops.pencilvox.bake() == {'FINISHED'}, s.bake.status
+    for ob in (s.paper_object, s.pigment_object):
+        assert ob.display_type == 'TEXTURED', ob.name
+    assert tuple(bpy.data.images["Pencilvox Preview"].size) == (96, 64)

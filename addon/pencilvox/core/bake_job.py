@@ -28,6 +28,7 @@ import threading
 import time
 
 from . import drawing_doc
+from . import viewport
 
 CANVAS_FILE = "canvas.vdb"
 PIGMENT_FILE = "pigment.vdb"
@@ -113,6 +114,13 @@ def baked_document(pv, cache_dir):
         return None
     _CANVASES[os.path.abspath(canvas_path)] = d
     return drawing_doc.json.loads(d.document)
+
+
+def sheet_preview(pv, d, paper):
+    """The preview the sheet plane shows: the native preview of canvas d in
+    this paper look, at a pixel per column up to core/viewport.py's cap."""
+    w, h = viewport.preview_size(*d.size[:2])
+    return pv.preview(d, w, h, paper=paper)
 
 
 class BakeJob:
@@ -227,7 +235,7 @@ class BakeJob:
             _CANVASES[key] = d
             if self.preview_paper:
                 self.stage = "preview"
-                self.preview = pv.preview(d, paper=self.preview_paper)
+                self.preview = sheet_preview(pv, d, self.preview_paper)
             self.stage = "done"
         except pv.Cancelled:
             self.cancelled = True
