@@ -113,6 +113,14 @@ if(PENCILVOX_BUILD_TESTS AND TARGET _pencilvox)
             --swatch 48 --samples 16 --work ${PROJECT_BINARY_DIR}/colour_chart_test
             --hold mean=2,max=5,chosen=5,hue=12)
   set_tests_properties(colour_chart PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # The pumpkin's agreement (issue 11's mean of 3 over its pigment) at the
+  # default step rate, at 16 samples rather than the documented 64 (a few
+  # minutes of Cycles).
+  add_test(NAME colour_pumpkin
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/colour-chart.py --pumpkin --check
+            --cli $<TARGET_FILE:pencilvox> --blender ${PROJECT_SOURCE_DIR}/.venvs/bpy-4.5/bin/python
+            --samples 16 --work ${PROJECT_BINARY_DIR}/colour_pumpkin_test)
+  set_tests_properties(colour_pumpkin PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
   # The figure gallery's script (scripts/make-figures.py, docs/FIGURES.md) in
   # its --quick smoke run, so that it cannot rot: every figure's canvas drawn
   # on a sheet 16 times smaller, previewed and rendered by Cycles in bpy 4.5

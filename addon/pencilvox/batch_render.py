@@ -9,9 +9,9 @@
 
 Options and defaults: data/render_options.json, the table `pencilvox render`
 reads too (it passes its options on as given, so the two cannot differ):
-8 samples, 64 volume bounces, a volume step
-rate from the image's voxels per pixel (framing.auto_step_rate: 2 for the
-pumpkin at 800 x 600), denoised with OpenImageDenoise (albedo + normal
+8 samples, 64 volume bounces, volume step
+rate 1 (steps of half a voxel with the material's rate: longer steps
+lighten thin strokes, whatever a pixel covers), denoised with OpenImageDenoise (albedo + normal
 passes) where this Blender has it (scene_setup.oidn_available: 4.5 / 5.0),
 else raw with the reconstruction filter of core/postfilter.py (3.4).
 ``--layers`` renders the compositing layers of scene_setup.setup_layers
@@ -197,8 +197,7 @@ def build_scene(a, say=None):
         kw["sun_azimuth_deg"] = a.sun_azimuth
     if a.volume_bounces is not None:
         kw["volume_bounces"] = a.volume_bounces
-    step_rate = a.step_rate if a.step_rate is not None else \
-        framing.auto_step_rate(info.size_x, info.size_y, *resolution)
+    step_rate = a.step_rate
     try:
         denoise = scene_setup.resolve_denoise(None if a.denoise else False)
     except ValueError as exc:

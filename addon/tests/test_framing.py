@@ -103,11 +103,7 @@ def test_desk_camera_looks_at_the_sheet():
         framing.desk_camera(10, 10, 2e-5, elevation_deg=90)
 
 
-def test_auto_step_rate():
-    assert framing.auto_step_rate(256, 192, 256, 192) == 1.0      # 1 px per voxel
-    assert framing.auto_step_rate(256, 192, 512, 384) == 1.0
-    assert framing.auto_step_rate(2480, 1536, 800, 600) == framing.MAX_STEP_RATE
-    assert 1.0 < framing.auto_step_rate(2480, 1536, 1600, 990) < framing.MAX_STEP_RATE
+def test_the_desk_preset_has_a_sun():
     assert "desk" in framing.PRESETS and framing.preset_sun_elevation("desk") > 0
 
 

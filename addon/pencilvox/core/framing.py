@@ -41,7 +41,6 @@ DESK_MARGIN = 1.5            # the frame is this many sheet widths wide
 # the pumpkin at 800 x 600 within 120 s on 2 cores).
 DEFAULT_SAMPLES = _OPTION["samples"]["default"]
 VOLUME_BOUNCES = _OPTION["volume-bounces"]["default"]
-MAX_STEP_RATE = 2.0
 # Sun irradiance on the sheet plane, as a fraction of the calibrated pi (a
 # white Lambertian plane = 1.0).  At 10 degrees the sunlit flanks of fibers
 # get up to ~3x the plane's irradiance: at 1.0 about half of a raking image
@@ -144,19 +143,6 @@ def sun_rotation_euler(elevation_deg: float, azimuth_deg: float) -> Tuple[float,
 def sun_strength_for(elevation_deg: float, irradiance: float) -> float:
     """Sun strength giving ``irradiance`` on the sheet plane (Lambert's cosine)."""
     return irradiance / math.sin(math.radians(elevation_deg))
-
-
-def auto_step_rate(size_x: int, size_y: int, res_x: int, res_y: int) -> float:
-    """Cycles volume step rate for an image of res_x x res_y of the whole sheet.
-
-    The step (in voxels, times the material's own rate) can grow with the
-    voxels a pixel covers: detail finer than a pixel averages out anyway,
-    and the step count is what a volume render's time is made of.  1 at one
-    pixel per voxel or more, up to MAX_STEP_RATE (2: the pumpkin at 800 x 600,
-    3.1 voxels per pixel, renders in about half the time of rate 1).
-    """
-    voxels_per_pixel = max(size_x / float(res_x), size_y / float(res_y))
-    return min(MAX_STEP_RATE, max(1.0, 0.65 * voxels_per_pixel))
 
 
 @dataclass
