@@ -8,7 +8,10 @@ each peak RSS is its own. The `memory` series draws hatched documents
 guard's estimate beside the measured peak and their ratio (the estimate's
 budget: within 25 %), and the peak per drawn megapixel. The `a4` series
 (only when named) draws issue 13's A4 document and a blank A4 sheet: their
-peaks, times and file sizes (budgets: 8 GiB, 5 minutes, 3 GiB; blank 1 GiB). Writes the figures to docs/scaling.json, the plot
+peaks, times and file sizes (budgets: 8 GiB, 5 minutes, 3 GiB; blank 1 GiB).
+The `a4-scan` series (only when named; about an hour) renders that drawing
+as a 300-dpi Cycles scan (2480 x 3508) in --blender: its time and Blender's
+peak (budget: 16 GiB). Writes the figures to docs/scaling.json, the plot
 to docs/scaling.png, and prints them as a Markdown table. Times are wall
 times and CPU times of all threads (less inflated by other processes' load).
 
@@ -34,6 +37,7 @@ SERIES = {
     "strokes": ("BM_ScaleStrokes", "pencil pass, N random strokes of width 8 on 2048 x 1536 x 6"),
     "memory": (None, "pencilvox draw of hatched documents (40 % of the sheet): estimated against measured peak"),
     "a4": (None, "issue 13's A4 drawing (5250 x 7425 at 0.04 mm, 20,000 width-8 strokes over 40 %) and a blank A4"),
+    "a4-scan": (None, "the A4 drawing rendered by Cycles as a 300-dpi scan (2480 x 3508, the render defaults)"),
 }
 
 # Hatched documents cover this share of their sheet (hatch_document's coverage).
@@ -73,6 +77,33 @@ def run_memory(cli):
     return points
 
 
+def run_a4_scan(cli, blender):
+    """The A4 drawing, drawn, then `pencilvox render`ed at 2480 x 3508 (300
+    dpi) with the scan preset and the render defaults, in the Blender given:
+    the render's wall and CPU time and the peak RSS of Blender (the largest
+    process `pencilvox render` waited for). About an hour of both cores."""
+    import tempfile
+    from hatch_document import hatch_document
+    from bench_common import run_measured
+    with tempfile.TemporaryDirectory(dir=ROOT) as tmp:  # the file is GBs: not on a small /tmp
+        doc, out, png = (os.path.join(tmp, n) for n in ("a4.json", "a4.vdb", "scan.png"))
+        with open(doc, "w") as f:
+            json.dump(hatch_document(5250, 7425, 20000, 80, COVERAGE, voxel_size_mm=0.04), f)
+        sys.stderr.write("bench-scaling.py: A4, drawing ...\n")
+        r = run_measured([cli, "-q", "draw", doc, "-o", out])
+        if r["returncode"] != 0:
+            sys.exit("bench-scaling.py: %s" % r["output"])
+        sys.stderr.write("bench-scaling.py: A4, Cycles scan at 2480 x 3508 in %s ...\n" % blender)
+        r = run_measured([cli, "render", out, "-o", png, "--preset", "scan", "--resolution", "2480x3508",
+                          "--blender", blender])
+        if r["returncode"] != 0:
+            sys.exit("bench-scaling.py: %s" % r["output"][-2000:])
+        settings = [l for l in r["output"].splitlines() if l.startswith("pencilvox-render: rendering")]
+    return [{"arg": 2480, "size": [2480, 3508], "strokes": 20000, "time_s": r["wall_s"], "cpu_s": r["cpu_s"],
+             "peak_rss_mib": r["peak_rss_mib"], "others_cores": r["others_cores"], "blender": blender,
+             "settings": settings[0] if settings else ""}]
+
+
 def run_a4(cli):
     """The A4 drawing of issue 13 and the same sheet blank, each drawn and
     written in a process of its own: peak RSS, times, the file's size, and
@@ -101,14 +132,15 @@ def run_a4(cli):
     return points
 
 
-def run_all(binary, series):
+def run_all(binary, series, blender):
     names = list_benchmarks(binary)
     data = {"machine_before": machine_line(), "series": {}}
     for key in series:
         family, _ = SERIES[key]
         if family is None:
             cli = os.path.join(os.path.dirname(os.path.dirname(binary)), "cli", "pencilvox")
-            data["series"][key] = run_memory(cli) if key == "memory" else run_a4(cli)
+            data["series"][key] = (run_memory(cli) if key == "memory" else run_a4_scan(cli, blender)
+                                   if key == "a4-scan" else run_a4(cli))
             continue
         points = []
         for name in names:
@@ -143,6 +175,15 @@ def print_table(data):
             per = per_drawn_megapixel(points)
             if per is not None:
                 print("\nPeak per drawn megapixel (fit of peak against drawn area, sheet area held): %.0f MiB" % per)
+            print()
+            continue
+        if key == "a4-scan":
+            print("| Cycles scan | wall time | CPU time | peak RSS | budget |")
+            print("|---|---|---|---|---|")
+            for p in points:
+                print("| %d x %d, %s | %.0f s | %.0f s | %.2f GiB | peak <= 16 GiB: %s |" % (
+                    p["size"][0], p["size"][1], p["settings"].split("rendering ")[-1], p["time_s"], p["cpu_s"],
+                    p["peak_rss_mib"] / 1024, "met" if p["peak_rss_mib"] <= 16 * 1024 else "missed"))
             print()
             continue
         if key == "a4":
@@ -234,7 +275,10 @@ def main():
     ap.add_argument("--json", default=os.path.join(ROOT, "docs/scaling.json"))
     ap.add_argument("--png", default=os.path.join(ROOT, "docs/scaling.png"))
     ap.add_argument("--series", nargs="+", choices=sorted(SERIES), default=["paper", "hatch", "strokes", "memory"],
-                    help="a4 (the A4 drawing, ~5 min and ~6 GiB) runs only when named")
+                    help="a4 (the A4 drawing, ~5 min and ~4 GiB) and a4-scan (it rendered at 300 dpi, about an "
+                         "hour and ~14 GiB) run only when named")
+    ap.add_argument("--blender", default=os.path.join(ROOT, ".venvs", "bpy-4.5", "bin", "python"),
+                    help="the Blender of the a4-scan series (default: the bpy 4.5 environment)")
     ap.add_argument("--replot", action="store_true", help="do not run; plot the JSON again")
     args = ap.parse_args()
     if args.replot:
@@ -244,7 +288,7 @@ def main():
         binary = os.path.join(ROOT, args.build_dir, "native/bench/pencilvox_bench_scaling")
         if not os.path.exists(binary):
             sys.exit("bench-scaling.py: no %s; build first: BUILD_DIR=%s bash scripts/build.sh" % (binary, args.build_dir))
-        data = run_all(binary, args.series)
+        data = run_all(binary, args.series, args.blender)
         # The series not run this time keep their last figures.
         if os.path.exists(args.json):
             with open(args.json) as f:

@@ -26,8 +26,8 @@ stage continues the earlier canvas with `draw --from`), previewed natively
 (`pencilvox preview`) and rendered with Cycles through the add-on's own
 batch entry point and scan preset (`pencilvox render --blender`, bpy 4.5:
 denoised with OpenImageDenoise) at --width pixels, --samples samples and
-volume step rate 1 (the default step of 2 at 3 to 4 columns per pixel clips
-bare paper to white: ARCHITECTURE 8b). `PENCILVOX_BATCH_SCRIPT` defaults to
+volume step rate 1, the default (a step of 2 at 3 to 4 columns per pixel
+clips bare paper to white: ARCHITECTURE 8b). `PENCILVOX_BATCH_SCRIPT` defaults to
 this tree's addon/pencilvox/batch_render.py.
 
 It prints, per figure, the facts the paper quotes and ours beside them

@@ -85,6 +85,8 @@ SKIP = {
     "scripts/bench-table.py --build-dir build-bench --cycles --only Cycles":
         "a measurement: the pumpkin's 800 x 600 Cycles render, minutes of both cores (docs/PERFORMANCE.md)",
     "scripts/bench-scaling.py --build-dir build-bench": "a measurement: minutes of both cores and up to 5 GiB",
+    "scripts/bench-scaling.py --build-dir build-bench --series a4-scan":
+        "a measurement: the A4 drawing and its 300-dpi Cycles scan, about an hour of both cores and 14 GiB",
     "/usr/bin/python3 scripts/make-figures.py --width 400 --samples 16":
         "a measurement: the figure gallery, 12 Cycles renders (about 55 minutes); its --quick run, which "
         "docs/FIGURES.md shows too, runs here and as the ctest make_figures_quick",
@@ -93,6 +95,9 @@ SKIP = {
     'xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup -noaudio --enable-event-simulate '
     "--python blender_tests/ui/ui_test.py -- --module-dir build/native/python --out /tmp/pencilvox-ui":
         "the real UI: the ctest blender_ui runs exactly this (2 minutes)",
+    'xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup -noaudio --python '
+    "blender_tests/ui/a4_responsiveness.py -- --module-dir build/native/python --out /tmp/pencilvox-a4-ui":
+        "a measurement: a minute of the real UI baking an A4 sheet (about 1 GiB); docs/PERFORMANCE.md has its figures",
     "python3 blender_tests/ui/first_hour.py --zip build/pencilvox-addon.zip --out build/first_hour":
         "the real UI: the ctest blender_first_hour runs exactly this (about a minute)",
     "blender --command extension install-file -r user_default -e build/pencilvox-extension.zip":
