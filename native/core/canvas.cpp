@@ -202,9 +202,10 @@ void Canvas::update_height(int i, int j) {
 }
 
 void Canvas::rebuild_height() {
-  tbb::parallel_for(tbb::blocked_range<int>(0, size_y()), [&](const tbb::blocked_range<int>& r) {
-    for (int j = r.begin(); j < r.end(); ++j)
-      for (int i = 0; i < size_x(); ++i) update_height(i, j);
+  // x outermost: the packed paper is x-major, so each task reads it in order.
+  tbb::parallel_for(tbb::blocked_range<int>(0, size_x()), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i < r.end(); ++i)
+      for (int j = 0; j < size_y(); ++j) update_height(i, j);
   });
 }
 
