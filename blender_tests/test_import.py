@@ -129,6 +129,7 @@ def _no_volumes_left():
 
 def test_import_errors_are_reported(addon, tmp_path):
     from pencilvox import volumes
+    from pencilvox.core import canvas_info as ci
     from pencilvox.core.canvas_info import CanvasFileError
 
     junk = tmp_path / "junk.vdb"
@@ -156,9 +157,10 @@ def test_import_errors_are_reported(addon, tmp_path):
     g = pyopenvdb.FloatGrid()
     g.name = "paper"
     g.copyFromArray(arrays["paper"])
-    meta["pencilvox_format"] = "pencilvox.vdb/3"
+    newer = "%s/%d" % (ci.FORMAT_NAME, ci.FORMAT_VERSION + 1)
+    meta["pencilvox_format"] = newer
     pyopenvdb.write(path, grids=[g], metadata=meta)
-    with pytest.raises(CanvasFileError, match="pencilvox.vdb/3"):
+    with pytest.raises(CanvasFileError, match=newer):
         volumes.import_canvas(path)
     assert _no_volumes_left()
 

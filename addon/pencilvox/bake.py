@@ -214,7 +214,8 @@ def preview_job(context):
     paper = scene.pencilvox.paper
 
     def make():
-        return bake_job.sheet_preview(pv, cached if cached is not None else pv.read_vdb(canvas_path), paper)
+        return bake_job.sheet_preview(pv, cached if cached is not None else pv.read_vdb(canvas_path, exact=False),
+                                       paper)
     return make
 
 

@@ -40,8 +40,9 @@ def test_fallback_to_transform():
 
 
 def test_newer_format_refused_foreign_refused():
-    with pytest.raises(CanvasFileError, match="pencilvox.vdb/3"):
-        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="pencilvox.vdb/3"), GRIDS)
+    newer = "%s/%d" % (ci.FORMAT_NAME, ci.FORMAT_VERSION + 1)
+    with pytest.raises(CanvasFileError, match=newer):
+        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format=newer), GRIDS)
     with pytest.raises(CanvasFileError, match="not a Pencilvox canvas"):
         ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="houdini"), GRIDS)
 
@@ -74,7 +75,8 @@ def test_format_2_paper_grid_is_enough():
     info = ci.canvas_info_from_metadata("p.vdb", meta, grids)
     assert ci.missing_grids(info) == []
     with pytest.raises(CanvasFileError, match="update Pencilvox"):
-        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="pencilvox.vdb/3"), grids)
+        ci.canvas_info_from_metadata("p.vdb", dict(META, pencilvox_format="%s/%d" % (ci.FORMAT_NAME, ci.FORMAT_VERSION + 1)),
+                                     grids)
 
 
 def test_read_file(tmp_path):

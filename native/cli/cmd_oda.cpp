@@ -37,7 +37,7 @@ Runner add_oda_command(CLI::App& app, GlobalOptions& global) {
     if (!opt->height.empty()) check_output_path(opt->height);
     // The stored paper keeps every voxel's solid class (io/render_paper.h):
     // heights, and so ODA, are exact without regenerating the paper.
-    const Drawing d = read_drawing_vdb(opt->file, kDefaultMaxMemoryBytes, PaperPrecision::Render);
+    const Drawing d = read_drawing_vdb(opt->file, kDefaultMaxMemoryBytes, CanvasPrecision::Render);
     const Canvas& c = d.canvas;
     const OdaField field =
         compute_oda({c.height_data(), c.size_x(), c.size_y()}, {0, 0, c.size_x(), c.size_y()}, float(opt->radius));

@@ -55,7 +55,7 @@ Runner add_preview_command(CLI::App& app, GlobalOptions& global) {
     if (opt->table[1].given()) opt->preview.light_elevation_deg = std::stof(opt->table[1].value);
     opt->preview.light_azimuth_deg = std::stof(opt->table[2].value_or_default());
     // Render precision: the stored paper, as a renderer sees it (no paper to regenerate).
-    const Drawing d = read_drawing_vdb(opt->file, kDefaultMaxMemoryBytes, PaperPrecision::Render);
+    const Drawing d = read_drawing_vdb(opt->file, kDefaultMaxMemoryBytes, CanvasPrecision::Render);
     const auto start = std::chrono::steady_clock::now();
     const PreviewImage img = render_preview(d.canvas, opt->preview);
     const double seconds = seconds_since(start);

@@ -20,6 +20,7 @@
 #include "core/document.h"
 #include "core/json_reader.h"
 #include "core/large_buffer.h"
+#include "core/memory_estimate.h"
 #include "io/atomic_output.h"
 #include "io/render_paper.h"
 #include "io/vdb_archive.h"
@@ -45,11 +46,11 @@ constexpr const char* kPulp = "pulp";
 constexpr const char* kTalc = "talc";
 constexpr const char* kPigment = "pigment";
 constexpr const char* kDensity = "density";  // format 1 only
-constexpr const char* kPaper = "paper";      // format 2: io/render_paper.h
+constexpr const char* kPaper = "paper";      // format 2 and 3: io/render_paper.h
 constexpr const char* kPigmentK = "pigment_k";
 constexpr const char* kPigmentS = "pigment_s";
-constexpr const char* kPigmentSoluble = "pigment_soluble";
-constexpr const char* kPigmentBinder = "pigment_binder";
+constexpr const char* kPigmentSoluble = "pigment_soluble";  // format 1 and 2 only
+constexpr const char* kPigmentBinder = "pigment_binder";    // format 1 and 2 only
 
 CoordBBox paper_bbox(const Canvas& c) {
   return CoordBBox(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.paper_depth() - 1));
@@ -275,10 +276,10 @@ openvdb::GridBase::Ptr pigment_grid(const Canvas& c, const char* name, const ope
       });
 }
 
-/// Pigment grid n, in the order of the format's table: rendering needs
-/// amount, K and S (the first three); the solver also needs the lead's
-/// medium (solubility and binder) to continue. `cache`: the writer's, for
-/// the first three.
+/// Pigment grid n, in the order of the format's table: amount, K and S,
+/// what renderers need (format 3 stores nothing else: the solver's medium,
+/// solubility and binder, is drawn again from the document). `cache`: the
+/// pigment file writer's.
 openvdb::GridBase::Ptr pigment_channel(const Canvas& c, int n, const openvdb::math::Transform::Ptr& xform,
                                        PigmentFileWriter::Records* cache = nullptr) {
   auto all = [](const PigmentVoxel&) { return true; };
@@ -289,21 +290,13 @@ openvdb::GridBase::Ptr pigment_channel(const Canvas& c, int n, const openvdb::ma
       return pigment_grid<Vec3SGrid>(c, kPigmentK, xform,
                                      [](const PigmentVoxel& v) { return openvdb::Vec3s(v.k.r, v.k.g, v.k.b); }, all,
                                      tiles(1));
-    case 2:
+    default:
       return pigment_grid<Vec3SGrid>(c, kPigmentS, xform,
                                      [](const PigmentVoxel& v) { return openvdb::Vec3s(v.s.r, v.s.g, v.s.b); }, all,
                                      tiles(2));
-    // The lead's medium, for watering; zero (inactive) where a dry pencil drew.
-    case 3:
-      return pigment_grid<FloatGrid>(c, kPigmentSoluble, xform, [](const PigmentVoxel& v) { return v.soluble; },
-                                     [](const PigmentVoxel& v) { return v.soluble != 0.f; }, nullptr);
-    default:
-      return pigment_grid<FloatGrid>(c, kPigmentBinder, xform, [](const PigmentVoxel& v) { return v.binder; },
-                                     [](const PigmentVoxel& v) { return v.binder != 0.f; }, nullptr);
   }
 }
 constexpr int kRenderChannels = 3;  // amount, K, S
-constexpr int kSolverChannels = 5;  // and soluble, binder
 
 openvdb::math::Transform::Ptr canvas_transform(const Canvas& c) {
   // The grids' transform is in metres. OpenVDB refuses a scale map whose
@@ -331,8 +324,7 @@ PigmentFileWriter::~PigmentFileWriter() = default;
 
 void PigmentFileWriter::write(const Drawing& drawing, const std::string& path) {
   init_openvdb();
-  // A pigment-only file is a render layer, rewritten after every stroke:
-  // the solver's medium channels stay in the whole canvas file.
+  // A pigment-only file is a render layer, rewritten after every stroke.
   const Canvas& c = drawing.canvas;
   if (records_ && records_->canvas != c.identity()) {
     records_->canvas = c.identity();
@@ -349,7 +341,7 @@ void write_drawing_vdb(const Drawing& drawing, const std::string& path) {
   const Canvas& c = drawing.canvas;
   const auto xform = canvas_transform(c);
   // The paper first, then the pigment channels (the format's table).
-  write_grids(path, file_metadata(drawing, "all"), /*compress=*/true, 1 + kSolverChannels, [&](int n) {
+  write_grids(path, file_metadata(drawing, "all"), /*compress=*/true, 1 + kRenderChannels, [&](int n) {
     return n == 0 ? openvdb::GridBase::Ptr(paper_grid(c, xform)) : pigment_channel(c, n - 1, xform);
   });
 }
@@ -395,6 +387,20 @@ constexpr std::pair<const char*, const char*> kFormat2Grids[] = {
     {kPaper, "float"},    {kPigment, "float"},        {kPigmentK, "vec3s"},
     {kPigmentS, "vec3s"}, {kPigmentSoluble, "float"}, {kPigmentBinder, "float"},
 };
+constexpr std::pair<const char*, const char*> kFormat3Grids[] = {
+    {kPaper, "float"}, {kPigment, "float"}, {kPigmentK, "vec3s"}, {kPigmentS, "vec3s"},
+};
+
+/// Every grid of a file of this version is there, with its type: the first
+/// missing one named in the order of the format's table (the paper first).
+void find_format_grids(const VdbArchive& file, const std::string& path, int version) {
+  auto find_all = [&](const auto& table) {
+    for (const auto& [name, type] : table) find_grid(file, path, name, type);
+  };
+  if (version == 1) find_all(kFormat1Grids);
+  else if (version == 2) find_all(kFormat2Grids);
+  else find_all(kFormat3Grids);
+}
 
 template <class GridT>
 typename GridT::Ptr read_grid(const VdbArchive& file, const std::string& path, const char* name,
@@ -514,9 +520,51 @@ void check_regenerated_paper(const Canvas& c, const float* stored, const std::st
   }
 }
 
+/// The exact canvas of a format 3 file: its document drawn again, by this
+/// version (a version that draws differently continues its own drawing of
+/// the document, as drawing it in one go would). Refused beforehand when
+/// the drawing would pass `max_bytes`.
+Drawing draw_again(const CanvasHeader& header, const std::string& path, std::size_t max_bytes,
+                   ProgressSink& progress) {
+  Document doc;
+  try {
+    doc = parse_document_json(header.document);
+  } catch (const InputError& e) {
+    bad_file(path, fmt::format("metadata 'pencilvox_document': {}", e.what()));
+  }
+  if (doc.operations.size() != static_cast<std::size_t>(header.applied))
+    bad_file(path, fmt::format("metadata 'pencilvox_applied_operations' is {}, but its document has {} operations",
+                               header.applied, doc.operations.size()));
+  const CanvasShape want = paper_shape(doc.paper);
+  const CanvasShape& shape = header.shape;
+  if (want.size_x != shape.size_x || want.size_y != shape.size_y || want.paper_depth != shape.paper_depth ||
+      want.voxel_size_mm != shape.voxel_size_mm || want.solid_threshold != shape.solid_threshold)
+    bad_file(path, "the document's paper does not have the canvas's shape, voxel size or solid threshold");
+  MemoryJob job;
+  job.export_canvas = false;  // what the caller then does is its own estimate's
+  const MemoryEstimate e = estimate_memory(doc, job);
+  if (e.peak() > max_bytes)
+    bad_file(path, fmt::format("drawing its document again needs {}, more than the limit of {} (raise it with "
+                               "--max-memory)",
+                               describe(e), short_bytes(max_bytes)));
+  try {
+    return draw_document(doc, progress, max_bytes);
+  } catch (const InputError& err) {
+    bad_file(path, fmt::format("drawing its document again: {}", err.what()));
+  }
+}
+
 }  // namespace
 
-Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPrecision precision) {
+StoredDocument read_drawing_document(const std::string& path) {
+  init_openvdb();
+  const VdbArchive file(path);
+  CanvasHeader header = read_header(file, path);
+  return {std::move(header.document), header.version >= 3};
+}
+
+Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, CanvasPrecision precision,
+                         ProgressSink& progress) {
   init_openvdb();
   // VdbArchive checks the file's structure before OpenVDB reads it, and
   // gives OpenVDB one grid's bytes at a time (damaged files, vdb_archive.h).
@@ -528,6 +576,13 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
     bad_file(path, fmt::format("a {} x {} x {} canvas needs {}, more than the limit of {} (raise it with --max-memory)",
                                shape.size_x, shape.size_y, shape.paper_depth, format_bytes(need),
                                format_bytes(max_bytes)));
+  if (header.version >= 3 && precision == CanvasPrecision::Exact) {
+    // The stored grids are read (and checked) as a renderer reads them, so
+    // that a damaged file is refused as by any read, then dropped: the
+    // exact canvas is the document's.
+    read_drawing_vdb(path, max_bytes, CanvasPrecision::Render);
+    return draw_again(header, path, max_bytes, progress);
+  }
   std::unique_ptr<Drawing> d;
   try {
     d.reset(new Drawing{std::move(header.document), static_cast<std::size_t>(header.applied), Canvas(shape)});
@@ -536,12 +591,8 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
   }
   Canvas& c = d->canvas;
 
-  // Every grid there, with its type, before any is read: the first missing
-  // one named in the order of the format's table (the paper first).
-  if (header.version == 1)
-    for (const auto& [name, type] : kFormat1Grids) find_grid(file, path, name, type);
-  else
-    for (const auto& [name, type] : kFormat2Grids) find_grid(file, path, name, type);
+  // Every grid there, with its type, before any is read.
+  find_format_grids(file, path, header.version);
   const CoordBBox paper = paper_bbox(c);
   const CoordBBox whole(Coord(0, 0, 0), Coord(c.size_x() - 1, c.size_y() - 1, c.size_z() - 1));
 
@@ -578,8 +629,8 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
     pack(pulp_data.data(), talc_data.data());
   } else {
     auto stored = read_grid<FloatGrid>(file, path, kPaper, "float");
-    check_inside(*stored, paper, path);
-    if (precision == PaperPrecision::Exact) {
+    if (precision == CanvasPrecision::Exact) {
+      check_inside(*stored, paper, path);
       stored_paper = LargeArray<float>(c.paper_voxel_count());
       DenseZYX dense(paper, stored_paper.data());
       openvdb::tools::copyToDense(*stored, dense);
@@ -590,19 +641,27 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
       // are 0 already): no sheet of floats between the file and the canvas.
       std::vector<const FloatGrid::TreeType::LeafNodeType*> leaves;
       stored->tree().getNodes(leaves);
-      std::atomic<bool> bad{false};
+      // Bounds are checked voxel by voxel here (a whole-tree bounding box
+      // is a pass of its own); check_inside then names what lies outside.
+      std::atomic<bool> bad{false}, outside{false};
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t n = r.begin(); n < r.end(); ++n)
           for (auto it = leaves[n]->cbeginValueOn(); it; ++it) {
             const float v = *it;
+            const Coord ijk = it.getCoord();
+            if (!paper.isInside(ijk)) {
+              outside.store(true);
+              continue;
+            }
             if (!(v >= 0.f && v <= 1.f)) {
               bad.store(true);
               continue;
             }
-            const Coord ijk = it.getCoord();
-            c.set_paper_steps(c.paper_index(ijk.x(), ijk.y(), ijk.z()), static_cast<int>(std::lround(v * kPaperSteps)), 0);
+            // v >= 0: rounding by truncation of v + 1/2 (lround is a libm call).
+            c.set_paper_steps(c.paper_index(ijk.x(), ijk.y(), ijk.z()), static_cast<int>(v * kPaperSteps + 0.5f), 0);
           }
       });
+      if (outside) check_inside(*stored, paper, path);
       if (bad) bad_file(path, fmt::format("grid '{}' has values outside [0, 1] or not finite", kPaper));
     }
   }
@@ -662,16 +721,18 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, PaperPr
       bad_file(path, fmt::format("grid '{}' has {} at {}, outside [0, pigment amount {}]", name, value,
                                  ijk.asVec3i().str(), amount));
   };
-  read_channel(*read_grid<FloatGrid>(file, path, kPigmentSoluble, "float"),
-               [&](PigmentVoxel& v, float x, const Coord& ijk) {
-                 share_ok(kPigmentSoluble, x, v.amount, ijk);
-                 v.soluble = x;
-               });
-  read_channel(*read_grid<FloatGrid>(file, path, kPigmentBinder, "float"),
-               [&](PigmentVoxel& v, float x, const Coord& ijk) {
-                 share_ok(kPigmentBinder, x, v.amount, ijk);
-                 v.binder = x;
-               });
+  if (header.version <= 2) {  // the medium; format 3 draws it again from the document
+    read_channel(*read_grid<FloatGrid>(file, path, kPigmentSoluble, "float"),
+                 [&](PigmentVoxel& v, float x, const Coord& ijk) {
+                   share_ok(kPigmentSoluble, x, v.amount, ijk);
+                   v.soluble = x;
+                 });
+    read_channel(*read_grid<FloatGrid>(file, path, kPigmentBinder, "float"),
+                 [&](PigmentVoxel& v, float x, const Coord& ijk) {
+                   share_ok(kPigmentBinder, x, v.amount, ijk);
+                   v.binder = x;
+                 });
+  }
   if (stored_paper.size() != 0) check_regenerated_paper(c, stored_paper.data(), path);
   c.rebuild_height();
   return std::move(*d);
@@ -681,10 +742,7 @@ void check_drawing_vdb(const std::string& path) {
   init_openvdb();
   const VdbArchive file(path);
   const CanvasHeader header = read_header(file, path);
-  if (header.version == 1)
-    for (const auto& [name, type] : kFormat1Grids) find_grid(file, path, name, type);
-  else
-    for (const auto& [name, type] : kFormat2Grids) find_grid(file, path, name, type);
+  find_format_grids(file, path, header.version);
 }
 
 std::vector<GridSummary> list_grids(const std::string& path) {

@@ -13,14 +13,15 @@
 
 namespace pencilvox {
 
-inline constexpr const char* kVdbFormat = "pencilvox.vdb/2";
-inline constexpr int kVdbFormatVersion = 2;  ///< files of format 1 .. this are read
+inline constexpr const char* kVdbFormat = "pencilvox.vdb/3";
+inline constexpr int kVdbFormatVersion = 3;  ///< files of format 1 .. this are read
 
-/// Writes every grid (compressed) and the metadata, atomically.
+/// Writes the grids a renderer needs (compressed) and the metadata, with the
+/// document that made the canvas, atomically. Format 3 keeps no solver
+/// state beside them: the document is the canvas, exactly (docs/FILE_FORMAT.md).
 void write_drawing_vdb(const Drawing& drawing, const std::string& path);
 
-/// Writes only the pigment grids a renderer needs (pigment, pigment_k,
-/// pigment_s; not the solver's pigment_soluble and pigment_binder) with the
+/// Writes only the pigment grids (pigment, pigment_k, pigment_s) with the
 /// same metadata and `pencilvox_layer` = "pigment": a small file an
 /// interactive session rewrites after each stroke while the paper file,
 /// written once, stays (ARCHITECTURE 7).
@@ -45,21 +46,36 @@ class PigmentFileWriter {
   std::unique_ptr<Records> records_;
 };
 
-/// How exactly read_drawing_vdb must give the paper of a format 2 file,
-/// which stores it at render precision (io/render_paper.h).
-enum class PaperPrecision {
-  Exact,   ///< the paper regenerated from the document: the canvas as drawn (draw --from)
-  Render,  ///< the stored paper as pulp, talc 0: the same occupancy classes,
-           ///< heights and ODA, occupancy within 1/512 (previews); faster
+/// How exactly read_drawing_vdb must give the canvas of a format 2 or 3
+/// file, which stores the paper (and, format 3, the pigment) at render
+/// precision (io/render_paper.h).
+enum class CanvasPrecision {
+  Exact,   ///< the canvas as drawn (draw --from): the paper regenerated from
+           ///< the document and, format 3, its operations drawn again; both
+           ///< checked against the stored grids
+  Render,  ///< the stored grids, the paper as pulp (talc 0): the same
+           ///< occupancy classes, heights and ODA, occupancy within 1/512,
+           ///< no pigment medium (format 3); for previews, renders, info
 };
 
-/// Reads a drawing back, exactly as written (format 1 files always exactly). Throws InputError naming the
+/// Reads a drawing back (format 1 files always exactly). Throws InputError naming the
 /// file and the problem: not a VDB file, truncated, a newer format, a missing
 /// grid, a grid of the wrong type, voxels outside the canvas or values out
 /// of range, or a canvas needing more than `max_bytes` (checked before it
-/// is allocated: the sizes come from the file's metadata).
+/// is allocated: the sizes come from the file's metadata; for an exact read
+/// of format 3, the estimate of drawing the document again). `progress`
+/// follows (and may cancel) drawing the document again.
 Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes = kDefaultMaxMemoryBytes,
-                         PaperPrecision precision = PaperPrecision::Exact);
+                         CanvasPrecision precision = CanvasPrecision::Exact,
+                         ProgressSink& progress = null_progress());
+
+/// The document a canvas file holds, and whether an exact read draws it
+/// again (format 3) rather than reading its voxels: from the metadata only.
+struct StoredDocument {
+  Json document;
+  bool drawn_again = false;
+};
+StoredDocument read_drawing_document(const std::string& path);
 
 /// Checks a canvas file as cheaply as it can be checked without its voxels:
 /// the file's structure (io/vdb_archive.h), its metadata (format, shape,

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /// @file render_paper.h
-/// @brief The paper as a canvas file stores it (format 2, docs/FILE_FORMAT.md):
+/// @brief The paper as a canvas file stores it (formats 2 and 3, docs/FILE_FORMAT.md):
 /// one occupancy, pulp + talc, in steps of 1/256, for renderers only.
 ///
 /// The exact paper is not stored: it is the document's paper settings and
-/// seed, and a reader that needs it exactly (`draw --from`) regenerates it.
+/// seed, and a reader that needs it exactly (`draw --from`) makes it again.
 /// Renderers (Cycles, the native preview) only ever see pulp + talc, through
 /// transfer functions much smoother than 1/512; stored at full precision
 /// the paper's floats hardly compress (pulp, talc and density were 180 of the

@@ -15,8 +15,6 @@ namespace py = pybind11;
 namespace pencilvox::python {
 
 namespace {
-ProgressSink& sink_of(PolledProgress* p) { return p ? static_cast<ProgressSink&>(*p) : null_progress(); }
-
 /// The job of a bake: the document's operations on new paper, or on `canvas`.
 MemoryEstimate bake_estimate(const std::string& text, const Drawing* canvas, bool export_canvas, bool export_pigment,
                              bool preview) {

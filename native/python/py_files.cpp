@@ -27,12 +27,18 @@ void bind_files(py::module_& m) {
              py::gil_scoped_release release;
              w.write(d, path);
            }, py::arg("canvas"), py::arg("path"), "Writes the pigment grids, as write_pigment_vdb does.");
-  m.def("read_vdb", [](const std::string& path, double max_memory_gib) {
+  m.def("read_vdb", [](const std::string& path, double max_memory_gib, bool exact, PolledProgress* progress) {
         const auto limit = static_cast<std::size_t>(max_memory_gib * double(1ull << 30));
         py::gil_scoped_release release;
-        return new Drawing(read_drawing_vdb(path, limit));
-      }, py::arg("path"), py::arg("max_memory_gib") = 16.0, py::return_value_policy::take_ownership,
-      "Reads a canvas back, exactly as written; refuses one needing more than max_memory_gib.");
+        return new Drawing(read_drawing_vdb(path, limit, exact ? CanvasPrecision::Exact : CanvasPrecision::Render,
+                                            sink_of(progress)));
+      }, py::arg("path"), py::arg("max_memory_gib") = 16.0, py::arg("exact") = true, py::arg("progress") = nullptr,
+      py::return_value_policy::take_ownership,
+      "Reads a canvas back; refuses one needing more than max_memory_gib. exact: the canvas as drawn, to continue "
+      "it (a pencilvox.vdb/3 file's document is drawn again, followed by progress); else the stored grids, as a "
+      "renderer sees them (previews).");
+  m.def("read_vdb_document", [](const std::string& path) { return read_drawing_document(path).document.dump(); },
+        py::arg("path"), "The drawing document (JSON text) of a canvas file, from its metadata: no voxels read.");
   m.def("list_grids", [](const std::string& path) {
         py::list out;
         for (const auto& g : list_grids(path)) {

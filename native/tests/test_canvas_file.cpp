@@ -51,52 +51,17 @@ Drawing drawing_with_pigment() {
   return d;
 }
 
+std::string source_data(const std::string& name) { return std::string(PENCILVOX_SOURCE_DIR) + "/native/tests/data/" + name; }
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// A drawing made by its document: strokes of a water-soluble and a dry pencil.
+Drawing drawn() { return draw_document(parse_document(text_of(source_data("format1_sheet.json")))); }
+
 }  // namespace
-
-TEST_F(CanvasFile, RoundTripIsExact) {
-  const Drawing d = drawing_with_pigment();
-  write_drawing_vdb(d, path("a.vdb"));
-  const Drawing r = read_drawing_vdb(path("a.vdb"));
-  const Canvas &a = d.canvas, &b = r.canvas;
-  ASSERT_EQ(a.size_x(), b.size_x());
-  ASSERT_EQ(a.size_y(), b.size_y());
-  ASSERT_EQ(a.size_z(), b.size_z());
-  ASSERT_EQ(a.paper_depth(), b.paper_depth());
-  EXPECT_EQ(a.shape().voxel_size_mm, b.shape().voxel_size_mm);
-  ASSERT_EQ(a.packed_paper_bytes(), b.packed_paper_bytes());
-  EXPECT_EQ(std::memcmp(a.packed_paper(), b.packed_paper(), a.packed_paper_bytes()), 0);
-  EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
-  EXPECT_EQ(a.total_pigment(), b.total_pigment());
-  for (auto [i, j, k] : {std::tuple{10, 20, 5}, std::tuple{255, 191, 9}}) {
-    const PigmentVoxel p = a.pigment(i, j, k), q = b.pigment(i, j, k);
-    EXPECT_EQ(p.amount, q.amount);
-    EXPECT_TRUE(p.k == q.k);
-    EXPECT_TRUE(p.s == q.s);
-    EXPECT_EQ(p.soluble, q.soluble);
-    EXPECT_EQ(p.binder, q.binder);
-  }
-  EXPECT_EQ(b.pigment(10, 20, 5).soluble, 0.2f);
-  EXPECT_EQ(r.document, d.document);
-  EXPECT_EQ(r.applied_operations, d.applied_operations);
-  // And once more: what was read writes the same grids.
-  write_drawing_vdb(r, path("b.vdb"));
-  const Drawing r2 = read_drawing_vdb(path("b.vdb"));
-  EXPECT_EQ(std::memcmp(r2.canvas.packed_paper(), a.packed_paper(), a.packed_paper_bytes()), 0);
-}
-
-TEST_F(CanvasFile, ListsEveryGridWithItsType) {
-  write_drawing_vdb(drawing_with_pigment(), path("a.vdb"));
-  std::map<std::string, std::string> types;
-  for (const auto& g : list_grids(path("a.vdb"))) types[g.name] = g.type;
-  // Format 2: one render-precision paper grid, no pulp, talc or density.
-  EXPECT_EQ(types.size(), 6u);
-  EXPECT_EQ(types["paper"], "float");
-  EXPECT_EQ(types["pigment_soluble"], "float");
-  EXPECT_EQ(types["pigment_binder"], "float");
-  EXPECT_EQ(types["pigment"], "float");
-  EXPECT_EQ(types["pigment_k"], "vec3s");
-  EXPECT_EQ(types["pigment_s"], "vec3s");
-}
 
 namespace {
 /// Copies a file with voxel (0, 0, 0) of its float grid `name` set to
@@ -114,8 +79,6 @@ void set_voxel_in_file(const std::string& from, const std::string& to, const std
   out.write(*grids, *meta);
   out.close();
 }
-
-std::string source_data(const std::string& name) { return std::string(PENCILVOX_SOURCE_DIR) + "/native/tests/data/" + name; }
 
 /// `optics`: compare K and S too; without, only where the pigment lies and
 /// how much (a pencil's optics may change between versions, its strokes not).
@@ -139,33 +102,116 @@ void expect_same_canvas(const Canvas& a, const Canvas& b, bool optics = true) {
 }
 }  // namespace
 
+// Format 3 stores the grids a renderer needs, the paper at render precision,
+// and the document: an exact read draws the document again (the voxels of
+// drawing it in one go, the solver's medium included); a render read gives
+// the stored pigment exactly, without the medium.
+TEST_F(CanvasFile, AnExactReadIsTheDocumentDrawnAgainAndARenderReadTheStoredGrids) {
+  const Drawing d = drawn();
+  write_drawing_vdb(d, path("a.vdb"));
+  const Drawing r = read_drawing_vdb(path("a.vdb"));
+  expect_same_canvas(d.canvas, r.canvas);
+  EXPECT_EQ(r.document, d.document);
+  EXPECT_EQ(r.applied_operations, d.applied_operations);
+  std::size_t soluble = 0;
+  d.canvas.for_each_pigment([&](int, int, int, const PigmentVoxel& p) { soluble += p.soluble > 0.f; });
+  EXPECT_GT(soluble, 0u);  // the medium was there to be drawn again
+
+  const Drawing shown = read_drawing_vdb(path("a.vdb"), kDefaultMaxMemoryBytes, CanvasPrecision::Render);
+  std::size_t voxels = 0, differ = 0;
+  d.canvas.for_each_pigment([&](int i, int j, int k, const PigmentVoxel& p) {
+    const PigmentVoxel q = shown.canvas.pigment(i, j, k);
+    ++voxels;
+    differ += !(p.amount == q.amount && p.k == q.k && p.s == q.s && q.soluble == 0.f && q.binder == 0.f);
+  });
+  EXPECT_GT(voxels, 0u);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(shown.canvas.total_pigment(), d.canvas.total_pigment());
+  EXPECT_EQ(std::memcmp(shown.canvas.height_data(), d.canvas.height_data(), std::size_t(d.canvas.size_x()) * d.canvas.size_y() * 2), 0);
+
+  // And once more: what was read writes the same file.
+  write_drawing_vdb(r, path("b.vdb"));
+  expect_same_canvas(d.canvas, read_drawing_vdb(path("b.vdb")).canvas);
+}
+
+// The document is the canvas: pigment a file holds that its document does
+// not make (set by hand here) is shown by renderers and not continued.
+TEST_F(CanvasFile, PigmentItsDocumentDoesNotMakeIsNotContinued) {
+  Drawing d = drawing_with_pigment();
+  write_drawing_vdb(d, path("a.vdb"));
+  EXPECT_EQ(read_drawing_vdb(path("a.vdb")).canvas.total_pigment(), 0.0);
+  const Drawing shown = read_drawing_vdb(path("a.vdb"), kDefaultMaxMemoryBytes, CanvasPrecision::Render);
+  EXPECT_EQ(shown.canvas.pigment(10, 20, 5).amount, 0.25f);
+  EXPECT_TRUE(shown.canvas.pigment(255, 191, 9).k == (Rgb{1.f, 2.f, 3.f}));
+}
+
+// Drawing the document again is refused beforehand, by its estimate, when it
+// would pass the limit, and named as such.
+TEST_F(CanvasFile, DrawingAgainOverTheLimitIsRefusedBeforehand) {
+  const Drawing d = drawn();
+  write_drawing_vdb(d, path("a.vdb"));
+  const std::size_t canvas = Canvas::estimate_bytes(d.canvas.shape());
+  try {
+    read_drawing_vdb(path("a.vdb"), canvas + 1);
+    FAIL() << "read within " << canvas + 1 << " bytes";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("drawing its document again needs"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(read_drawing_vdb(path("a.vdb"), canvas + 1, CanvasPrecision::Render));
+}
+
+TEST_F(CanvasFile, ListsEveryGridWithItsType) {
+  write_drawing_vdb(drawn(), path("a.vdb"));
+  std::map<std::string, std::string> types;
+  for (const auto& g : list_grids(path("a.vdb"))) types[g.name] = g.type;
+  // Format 3: the render grids only; the solver's medium is the document's.
+  EXPECT_EQ(types.size(), 4u);
+  EXPECT_EQ(types["paper"], "float");
+  EXPECT_EQ(types["pigment"], "float");
+  EXPECT_EQ(types["pigment_k"], "vec3s");
+  EXPECT_EQ(types["pigment_s"], "vec3s");
+  const StoredDocument stored = read_drawing_document(path("a.vdb"));
+  EXPECT_TRUE(stored.drawn_again);
+  EXPECT_EQ(stored.document["operations"].size(), 5u);
+}
+
+// A file of format 2 (exact pigment and medium beside the render-precision
+// paper), drawn from format1_sheet.json by the build before format 3 and kept
+// in native/tests/data, still opens exactly: to the voxels of drawing its
+// document now, medium and optics included.
+TEST_F(CanvasFile, Format2FilesStillOpenToTheVoxelsOfTheirDocument) {
+  const Drawing old = read_drawing_vdb(source_data("format2_sheet.vdb"));
+  EXPECT_FALSE(read_drawing_document(source_data("format2_sheet.vdb")).drawn_again);
+  const Drawing now = drawn();
+  EXPECT_EQ(old.applied_operations, now.applied_operations);
+  expect_same_canvas(now.canvas, old.canvas);
+  write_drawing_vdb(old, path("v3.vdb"));
+  expect_same_canvas(now.canvas, read_drawing_vdb(path("v3.vdb")).canvas);
+}
+
 // A file of format 1 (every grid at full precision, with density), drawn by
 // the build before format 2 and kept in native/tests/data, still opens: to
 // the voxels of drawing its document now, except the optics of its sRGB
 // pencils, which scatter 16 per unit amount since, not 4 (native/core/optics.h).
 TEST_F(CanvasFile, Format1FilesStillOpenToTheVoxelsOfTheirDocument) {
   const Drawing old = read_drawing_vdb(source_data("format1_sheet.vdb"));
-  std::ifstream in(source_data("format1_sheet.json"));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const Document doc = parse_document(text);
-  const Drawing now = draw_document(doc);
-  EXPECT_EQ(old.applied_operations, doc.operations.size());
+  const Drawing now = drawn();
+  EXPECT_EQ(old.applied_operations, now.applied_operations);
   expect_same_canvas(now.canvas, old.canvas, /*optics=*/false);
-  // Render precision changes nothing for a format 1 file, and it writes as format 2.
+  // Render precision changes nothing for a format 1 file; written again (as
+  // format 3), it continues as its document draws now.
   expect_same_canvas(old.canvas, read_drawing_vdb(source_data("format1_sheet.vdb"), kDefaultMaxMemoryBytes,
-                                                  PaperPrecision::Render).canvas);
-  write_drawing_vdb(old, path("v2.vdb"));
-  expect_same_canvas(old.canvas, read_drawing_vdb(path("v2.vdb")).canvas);
+                                                  CanvasPrecision::Render).canvas);
+  write_drawing_vdb(old, path("v3.vdb"));
+  expect_same_canvas(now.canvas, read_drawing_vdb(path("v3.vdb")).canvas);
 }
 
 // Render precision: the stored paper in steps of 1/256, pulp only, with the
 // same solid voxels (so heights) as the exact canvas.
 TEST_F(CanvasFile, RenderPrecisionKeepsHeightsAndOccupancyWithinHalfAStep) {
-  std::ifstream in(source_data("format1_sheet.json"));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const Drawing d = draw_document(parse_document(text));
+  const Drawing d = drawn();
   write_drawing_vdb(d, path("a.vdb"));
-  const Drawing r = read_drawing_vdb(path("a.vdb"), kDefaultMaxMemoryBytes, PaperPrecision::Render);
+  const Drawing r = read_drawing_vdb(path("a.vdb"), kDefaultMaxMemoryBytes, CanvasPrecision::Render);
   const Canvas &a = d.canvas, &b = r.canvas;
   EXPECT_EQ(std::memcmp(a.height_data(), b.height_data(), std::size_t(a.size_x()) * a.size_y() * 2), 0);
   double worst = 0;
@@ -184,17 +230,28 @@ TEST_F(CanvasFile, RenderPrecisionKeepsHeightsAndOccupancyWithinHalfAStep) {
   EXPECT_LE(worst, 1.0 / 256 + 1e-6);  // half a step, or a whole one where the class would flip
 }
 
-// The exact paper is the document's: a file whose stored paper is not what
-// the document makes (a changed generator, or a damaged document) cannot be
+// Format 2 files hold exact pigment beside the paper, which an exact read
+// regenerates from the document: a file whose stored paper is not what the
+// document makes (a changed generator, or a damaged document) cannot be
 // continued exactly, and says so; renderers still read it.
-TEST_F(CanvasFile, AnExactReadRefusesPaperThatItsDocumentDoesNotMake) {
-  Drawing d = drawing_with_pigment();
-  d.document["seed"] = d.document.value("seed", 1) + 1;
-  write_drawing_vdb(d, path("other-seed.vdb"));
+TEST_F(CanvasFile, AFormat2FileWhosePaperItsDocumentDoesNotMakeIsRefusedExactly) {
+  openvdb::initialize();
+  openvdb::io::File in(source_data("format2_sheet.vdb"));
+  in.open(false);
+  const openvdb::MetaMap::Ptr meta = in.getMetadata();
+  const openvdb::GridPtrVecPtr grids = in.getGrids();
+  in.close();
+  Json doc = Json::parse(meta->metaValue<std::string>("pencilvox_document"));
+  doc["seed"] = doc.value("seed", 1) + 1;
+  meta->removeMeta("pencilvox_document");
+  meta->insertMeta("pencilvox_document", openvdb::StringMetadata(doc.dump()));
+  openvdb::io::File out(path("other-seed.vdb"));
+  out.write(*grids, *meta);
+  out.close();
   EXPECT_NE(error_of(path("other-seed.vdb")).find("the paper this version makes from the file's document differs"),
             std::string::npos)
       << error_of(path("other-seed.vdb"));
-  EXPECT_NO_THROW(read_drawing_vdb(path("other-seed.vdb"), kDefaultMaxMemoryBytes, PaperPrecision::Render));
+  EXPECT_NO_THROW(read_drawing_vdb(path("other-seed.vdb"), kDefaultMaxMemoryBytes, CanvasPrecision::Render));
 }
 
 TEST_F(CanvasFile, WritesAtomicallyAndKeepsThePreviousFileOnFailure) {

@@ -108,12 +108,10 @@ def baked_document(pv, cache_dir):
         return drawing_doc.json.loads(d.document)
     if not os.path.isfile(canvas_path):
         return None
-    try:
-        d = pv.read_vdb(canvas_path)
+    try:   # the metadata only: the bake reads (or draws again) the voxels on its thread
+        return drawing_doc.json.loads(pv.read_vdb_document(canvas_path))
     except Exception:   # unreadable: draw again from scratch
         return None
-    _CANVASES[os.path.abspath(canvas_path)] = d
-    return drawing_doc.json.loads(d.document)
 
 
 def sheet_preview(pv, d, paper):
@@ -212,9 +210,9 @@ class BakeJob:
             elif plan.kind == "continue":
                 d = cached_canvas(self.canvas_path)
                 _CANVASES.pop(os.path.abspath(self.canvas_path), None)   # modified in place: not valid until done
-                if d is None:
+                if d is None:   # a format 3 file draws its document again: followed, and Esc stops it
                     self.stage = "reading"
-                    d = pv.read_vdb(self.canvas_path, canvas_limit)
+                    d = pv.read_vdb(self.canvas_path, canvas_limit, progress=self.progress)
                 self._check_memory(plan.document, d, not os.path.isfile(self.canvas_path))
                 self.stage = "strokes"
                 pv.continue_drawing(d, drawing_doc.dumps(plan.document), self.progress)

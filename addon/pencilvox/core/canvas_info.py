@@ -11,13 +11,14 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
 FORMAT_NAME = "pencilvox.vdb"
-FORMAT_VERSION = 2   # 1: pulp, talc, density at full precision; 2: one render-precision paper grid
+FORMAT_VERSION = 3   # 1: pulp, talc, density at full precision; 2: one render-precision paper grid;
+                     # 3: only the render grids, the solver state drawn again from the document
 FORMAT = "%s/%d" % (FORMAT_NAME, FORMAT_VERSION)
 
 PAPER_GRIDS = ("paper",)             # format 2: pulp + talc in steps of 1/256
 FORMAT1_PAPER_GRIDS = ("pulp", "talc")
-PIGMENT_GRIDS = ("pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
-ALL_GRIDS = ("paper", "pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder")
+PIGMENT_GRIDS = ("pigment", "pigment_k", "pigment_s")   # format 1 and 2 add pigment_soluble, pigment_binder
+ALL_GRIDS = ("paper",) + PIGMENT_GRIDS
 
 
 class CanvasFileError(Exception):

@@ -98,10 +98,10 @@ def test_pyopenvdb_reads_the_file_as_documented(small, tmp_path):
     pv.write_vdb(small, path)
     grids, meta = vdb.readAll(path)
     by_name = {g.name: g for g in grids}
-    assert set(by_name) == {"paper", "pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder"}
+    assert set(by_name) == {"paper", "pigment", "pigment_k", "pigment_s"}
     assert isinstance(by_name["paper"], vdb.FloatGrid)
     assert isinstance(by_name["pigment_k"], vdb.Vec3SGrid)
-    assert meta["pencilvox_format"] == "pencilvox.vdb/2"
+    assert meta["pencilvox_format"] == "pencilvox.vdb/3"
     assert meta["pencilvox_size_x"] == 256 and meta["pencilvox_size_y"] == 192
     assert meta["pencilvox_paper_depth"] == 6
     assert json.loads(meta["pencilvox_document"])["paper"]["preset"] == "small"

@@ -395,7 +395,7 @@ VDBS = [
     ("pigment_k as a float grid", retype("pigment_k", "FloatGrid"), "grid 'pigment_k' must be of type vec3s, is float"),
     ("pigment as a vector grid", retype("pigment", "Vec3SGrid"), "grid 'pigment' must be of type float, is vec3s"),
     ("no Pencilvox metadata", plain_pyopenvdb, "not a Pencilvox canvas"),
-    ("newer file format", set_meta(pencilvox_format="pencilvox.vdb/3"), "newer Pencilvox"),
+    ("newer file format", set_meta(pencilvox_format="pencilvox.vdb/99"), "newer Pencilvox"),
     ("unknown file format", set_meta(pencilvox_format="something/1"), "unknown format 'something/1'"),
     ("document not JSON", set_meta(pencilvox_document="{not json"), "metadata 'pencilvox_document'"),
     ("size claiming 32768 x 32768", set_meta(pencilvox_size_x=32768, pencilvox_size_y=32768),

@@ -73,7 +73,7 @@ def drawn(cli, tmp_path_factory):
 def test_every_grid_is_identical_for_1_2_and_8_threads(drawn):
     _, files = drawn
     reference, meta = vdb_arrays(files[1])
-    assert set(reference) == {"paper", "pigment", "pigment_k", "pigment_s", "pigment_soluble", "pigment_binder"}
+    assert set(reference) == {"paper", "pigment", "pigment_k", "pigment_s"}   # format 3: the medium is drawn again
     assert reference["pigment"][1] > 1000, "the strokes should leave pigment"
     for t in THREADS[1:]:
         arrays, other_meta = vdb_arrays(files[t])

@@ -135,5 +135,6 @@ def test_max_memory_applies_to_canvases_read_back(cli, tmp_path, small_canvas):
     doc.write_text('{"format": "pencilvox.drawing/1"}')
     r = run_cli("-q", "--max-memory", "0.000003", "draw", doc, "--from", small_canvas, "-o", tmp_path / "y.vdb")
     assert r.returncode == 2, r
-    assert len(r.stderr_lines) == 1 and "a 16 x 12 x 6 canvas needs 3.8 KiB, more than the limit of 3.1 KiB" in r.stderr, r
+    # The canvas is its document drawn again (format 3): that drawing is refused, by the guard's one line.
+    assert len(r.stderr_lines) == 1 and "more than --max-memory 3.1 KiB" in r.stderr, r
     assert not (tmp_path / "y.vdb").exists()
