@@ -110,6 +110,36 @@ def test_cancel_keeps_the_previous_result(tmp_path):
     assert json.loads(pv.read_vdb(canvas).document)["operations"] == dd.normalized(first)["operations"]
 
 
+def test_after_a_restart_the_canvas_is_drawn_again_on_the_bakes_thread_and_esc_stops_it(tmp_path):
+    """canvas.vdb (format 3) holds the render grids and the document: planning
+    reads only its metadata, and the bake draws the document again on its
+    thread, followed by the progress and stopped by cancel()."""
+    strokes = _ops(20, "Blue", 4) * 600   # 12,000 strokes: about 2 s to draw again
+    _run(dd.plan_bake(None, dd.build_document(PAPER, 3, PENCILS, strokes)), tmp_path)
+    canvas = os.path.join(str(tmp_path), bj.CANVAS_FILE)
+    before = (os.path.getmtime(canvas), os.path.getsize(canvas))
+    bj.forget_canvas()
+    more = dd.build_document(PAPER, 3, PENCILS, strokes + _ops(1, "Red", 50))
+    t0 = time.monotonic()
+    plan = dd.plan_bake(bj.baked_document(pv, str(tmp_path)), more)
+    assert time.monotonic() - t0 < 0.5   # no voxels read
+    assert plan.kind == "continue" and plan.new_operations == 1
+    job = bj.BakeJob(pv, plan, str(tmp_path))
+    job.start()
+    deadline = time.monotonic() + 60
+    while not (job.stage == "reading" and job.progress.fraction > 0.0) and job.is_alive() \
+            and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert job.stage == "reading", job.stage
+    job.cancel()
+    assert job.wait(60)
+    assert job.cancelled and job.error is None
+    assert (os.path.getmtime(canvas), os.path.getsize(canvas)) == before
+    # Not cancelled, it continues to the voxels of drawing it in one go.
+    job = _run(dd.plan_bake(bj.baked_document(pv, str(tmp_path)), more), tmp_path)
+    _same(bj.cached_canvas(job.canvas_path), pv.draw(dd.dumps(more)))
+
+
 def test_errors_are_messages_not_crashes(tmp_path):
     bad = dd.build_document(PAPER, 3, PENCILS, _ops(1))
     bad["operations"][0]["width"] = -3
