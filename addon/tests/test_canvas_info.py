@@ -112,3 +112,13 @@ def test_read_errors(tmp_path):
     bad.write_bytes(b"\x00" * 64)
     with pytest.raises(CanvasFileError, match="cannot read"):
         ci.read_canvas_info(str(bad))
+
+
+def test_the_format_is_the_one_the_solver_writes(tmp_path):
+    """The version lives in native/io/canvas_file.h (kVdbFormat) and, for the
+    add-on without the module, in canvas_info.FORMAT: they must agree."""
+    pv = pytest.importorskip("_pencilvox")
+    vdb = pytest.importorskip("pyopenvdb")
+    path = str(tmp_path / "s.vdb")
+    pv.write_vdb(pv.paper("small", size=(16, 12), depth=2), path)
+    assert vdb.readMetadata(path)["pencilvox_format"] == ci.FORMAT
