@@ -12,7 +12,6 @@
 #include "core/composition.h"
 #include "core/document.h"
 #include "core/drawing.h"
-#include "core/error.h"
 #include "io/atomic_output.h"
 #include "io/canvas_file.h"
 
@@ -22,15 +21,6 @@ namespace {
 struct DrawOptions {
   std::string document, output, from, report, pigment_output;
 };
-
-/// A stored document, parsed; its errors name the file it came from.
-Document parse_stored_document(const Json& document, const std::string& path) {
-  try {
-    return parse_document_json(document);
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: metadata 'pencilvox_document': {}", path, e.what()));
-  }
-}
 
 Json canvas_totals(const Canvas& c) {
   const Composition comp = measure_composition(c);
@@ -71,15 +61,7 @@ Runner add_draw_command(CLI::App& app, GlobalOptions& global) {
         report["operations"] = apply_operations(d, doc, bar);
         return d;
       }
-      // A format 3 canvas is continued from its document, drawn again: that
-      // drawing is refused beforehand too, under the same limits.
-      const StoredDocument stored = read_drawing_document(opt->from);
-      if (stored.drawn_again) {
-        MemoryJob again;
-        again.export_canvas = false;
-        guard_memory(parse_stored_document(stored.document, opt->from), again, global);
-      }
-      Drawing d = read_drawing_vdb(opt->from, global.max_memory_bytes(), CanvasPrecision::Exact, bar);
+      Drawing d = read_canvas_exactly(opt->from, global, bar);
       job.make_paper = false;
       job.existing = &d.canvas;
       const MemoryEstimate e = guard_memory(doc, job, global);

@@ -169,7 +169,10 @@ Runner add_info_command(CLI::App& app, GlobalOptions& global) {
       report(*opt, doc, d.canvas, 0, std::nullopt);
       return;
     }
-    const Drawing d = read_drawing_vdb(opt->file);
+    const Drawing d = [&] {
+      ProgressBar bar(global.quiet || opt->json);
+      return read_canvas_exactly(opt->file, global, bar);
+    }();
     // The stored document gives the primitives behind the paper.
     const Document doc = parse_document_json(d.document);
     report(*opt, doc, d.canvas, d.applied_operations, list_grids(opt->file));

@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/memory_guard.h"
 
+#include <fmt/format.h>
+
+#include "core/document.h"
+#include "core/error.h"
+#include "io/canvas_file.h"
 #include "io/system_memory.h"
 
 namespace pencilvox::cli {
@@ -15,6 +20,22 @@ MemoryEstimate guard_memory(const Document& doc, const MemoryJob& job, const Glo
   limits.available_bytes = available_memory_bytes();
   refuse_over_limits(e, limits);
   return e;
+}
+
+Drawing read_canvas_exactly(const std::string& path, const GlobalOptions& global, ProgressSink& progress) {
+  const StoredDocument stored = read_drawing_document(path);
+  if (stored.drawn_again) {
+    Document doc;
+    try {
+      doc = parse_document_json(stored.document);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: metadata 'pencilvox_document': {}", path, e.what()));
+    }
+    MemoryJob again;
+    again.export_canvas = false;
+    guard_memory(doc, again, global);
+  }
+  return read_drawing_vdb(path, global.max_memory_bytes(), CanvasPrecision::Exact, progress);
 }
 
 Json estimate_json(const MemoryEstimate& e) {

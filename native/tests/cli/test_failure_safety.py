@@ -138,3 +138,6 @@ def test_max_memory_applies_to_canvases_read_back(cli, tmp_path, small_canvas):
     # The canvas is its document drawn again (format 3): that drawing is refused, by the guard's one line.
     assert len(r.stderr_lines) == 1 and "more than --max-memory 3.1 KiB" in r.stderr, r
     assert not (tmp_path / "y.vdb").exists()
+    # `info` reads the canvas exactly too, under the same guard.
+    r = run_cli("-q", "--max-memory", "0.000003", "info", small_canvas)
+    assert r.returncode == 2 and len(r.stderr_lines) == 1 and "more than --max-memory 3.1 KiB" in r.stderr, r
