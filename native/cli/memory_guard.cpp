@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli/memory_guard.h"
 
-#include <fmt/format.h>
-
-#include "core/document.h"
-#include "core/error.h"
 #include "io/canvas_file.h"
 #include "io/system_memory.h"
 
@@ -25,15 +21,9 @@ MemoryEstimate guard_memory(const Document& doc, const MemoryJob& job, const Glo
 Drawing read_canvas_exactly(const std::string& path, const GlobalOptions& global, ProgressSink& progress) {
   const StoredDocument stored = read_drawing_document(path);
   if (stored.drawn_again) {
-    Document doc;
-    try {
-      doc = parse_document_json(stored.document);
-    } catch (const InputError& e) {
-      throw InputError(fmt::format("{}: metadata 'pencilvox_document': {}", path, e.what()));
-    }
     MemoryJob again;
     again.export_canvas = false;
-    guard_memory(doc, again, global);
+    guard_memory(*stored.drawn_again, again, global);
   }
   return read_drawing_vdb(path, global.max_memory_bytes(), CanvasPrecision::Exact, progress);
 }

@@ -472,20 +472,29 @@ CanvasHeader read_header(const VdbArchive& file, const std::string& path) {
   return header;
 }
 
-/// The exact paper of a format 2 file: its document's paper and seed.
-void regenerate_paper(Drawing& d, const std::string& path) {
-  Canvas& c = d.canvas;
-  Document doc;
+/// A file's document, parsed: what its exact paper (format 2) or its whole
+/// exact canvas (format 3) is made of.
+Document stored_document(const Json& document, const std::string& path) {
   try {
-    doc = parse_document_json(d.document);
+    return parse_document_json(document);
   } catch (const InputError& e) {
     bad_file(path, fmt::format("metadata 'pencilvox_document': {}", e.what()));
   }
+}
+
+/// The document's paper must have the canvas's shape to make its paper.
+void check_document_shape(const Document& doc, const CanvasShape& shape, const std::string& path) {
   const CanvasShape want = paper_shape(doc.paper);
-  if (want.size_x != c.size_x() || want.size_y != c.size_y() || want.paper_depth != c.paper_depth() ||
-      want.voxel_size_mm != c.shape().voxel_size_mm || want.solid_threshold != c.solid_threshold())
+  if (want.size_x != shape.size_x || want.size_y != shape.size_y || want.paper_depth != shape.paper_depth ||
+      want.voxel_size_mm != shape.voxel_size_mm || want.solid_threshold != shape.solid_threshold)
     bad_file(path, "the document's paper does not have the canvas's shape, voxel size or solid threshold");
-  generate_paper(c, doc.paper, doc.seed);
+}
+
+/// The exact paper of a format 2 file: its document's paper and seed.
+void regenerate_paper(Drawing& d, const std::string& path) {
+  const Document doc = stored_document(d.document, path);
+  check_document_shape(doc, d.canvas.shape(), path);
+  generate_paper(d.canvas, doc.paper, doc.seed);
 }
 
 /// The regenerated paper must round to the stored one everywhere: else this
@@ -526,20 +535,11 @@ void check_regenerated_paper(const Canvas& c, const float* stored, const std::st
 /// the drawing would pass `max_bytes`.
 Drawing draw_again(const CanvasHeader& header, const std::string& path, std::size_t max_bytes,
                    ProgressSink& progress) {
-  Document doc;
-  try {
-    doc = parse_document_json(header.document);
-  } catch (const InputError& e) {
-    bad_file(path, fmt::format("metadata 'pencilvox_document': {}", e.what()));
-  }
+  const Document doc = stored_document(header.document, path);
+  check_document_shape(doc, header.shape, path);
   if (doc.operations.size() != static_cast<std::size_t>(header.applied))
     bad_file(path, fmt::format("metadata 'pencilvox_applied_operations' is {}, but its document has {} operations",
                                header.applied, doc.operations.size()));
-  const CanvasShape want = paper_shape(doc.paper);
-  const CanvasShape& shape = header.shape;
-  if (want.size_x != shape.size_x || want.size_y != shape.size_y || want.paper_depth != shape.paper_depth ||
-      want.voxel_size_mm != shape.voxel_size_mm || want.solid_threshold != shape.solid_threshold)
-    bad_file(path, "the document's paper does not have the canvas's shape, voxel size or solid threshold");
   MemoryJob job;
   job.export_canvas = false;  // what the caller then does is its own estimate's
   const MemoryEstimate e = estimate_memory(doc, job);
@@ -560,7 +560,10 @@ StoredDocument read_drawing_document(const std::string& path) {
   init_openvdb();
   const VdbArchive file(path);
   CanvasHeader header = read_header(file, path);
-  return {std::move(header.document), header.version >= 3};
+  StoredDocument stored;
+  if (header.version >= 3) stored.drawn_again = stored_document(header.document, path);
+  stored.document = std::move(header.document);
+  return stored;
 }
 
 Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes, CanvasPrecision precision,

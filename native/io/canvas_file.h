@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,11 +70,11 @@ Drawing read_drawing_vdb(const std::string& path, std::size_t max_bytes = kDefau
                          CanvasPrecision precision = CanvasPrecision::Exact,
                          ProgressSink& progress = null_progress());
 
-/// The document a canvas file holds, and whether an exact read draws it
-/// again (format 3) rather than reading its voxels: from the metadata only.
+/// The document a canvas file holds and, parsed, the one an exact read draws
+/// again (format 3; none where the voxels are read): from the metadata only.
 struct StoredDocument {
   Json document;
-  bool drawn_again = false;
+  std::optional<Document> drawn_again;
 };
 StoredDocument read_drawing_document(const std::string& path);
 
