@@ -120,9 +120,8 @@ def test_after_a_restart_the_canvas_is_drawn_again_on_the_bakes_thread_and_esc_s
     before = (os.path.getmtime(canvas), os.path.getsize(canvas))
     bj.forget_canvas()
     more = dd.build_document(PAPER, 3, PENCILS, strokes + _ops(1, "Red", 50))
-    t0 = time.monotonic()
     plan = dd.plan_bake(bj.baked_document(pv, str(tmp_path)), more)
-    assert time.monotonic() - t0 < 0.5   # no voxels read
+    assert bj.cached_canvas(os.path.join(str(tmp_path), bj.CANVAS_FILE)) is None   # no canvas read to plan
     assert plan.kind == "continue" and plan.new_operations == 1
     job = bj.BakeJob(pv, plan, str(tmp_path))
     job.start()
